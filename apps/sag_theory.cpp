@@ -1,0 +1,180 @@
+// sag_theory: the paper's §2 ball-trajectory model for one speed or a speed table.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "app_common.hpp"
+#include "sagmill/analytic/ball_trajectory.hpp"
+#include "sagmill/analytic/critical_speed.hpp"
+#include "sagmill/io/config.hpp"
+#include "sagmill/io/data_path.hpp"
+#include "sagmill/io/error.hpp"
+#include "sagmill/io/provenance.hpp"
+
+namespace {
+
+using sagmill::InputError;
+using sagmill::analytic::BallTrajectory;
+
+struct TheoryInputs {
+  double radius_m = 3.0;
+  double gravity_m_s2 = sagmill::analytic::kStandardGravity;
+  double mass_kg = 1.0;
+  std::vector<double> speeds_rad_s;
+  std::string config_hash;
+};
+
+nlohmann::json to_json(const BallTrajectory& t) {
+  const double deg = 180.0 / M_PI;
+  return {
+      {"radius_m", t.radius_m},
+      {"speed_rad_s", t.omega_rad_s},
+      {"speed_rpm", t.omega_rad_s * 60.0 / (2.0 * M_PI)},
+      {"critical_speed_rad_s", t.critical_speed_rad_s},
+      {"critical_speed_rpm", t.critical_speed_rad_s * 60.0 / (2.0 * M_PI)},
+      {"paper_critical_speed_rpm", sagmill::analytic::paper_critical_speed_rpm(t.radius_m)},
+      {"fraction_of_critical", t.fraction_of_critical},
+      {"detachment_angle_rad", t.detachment_angle_rad},
+      {"detachment_angle_deg", t.detachment_angle_rad * deg},
+      {"launch_speed_m_s", t.launch_speed_m_s},
+      {"apex_x_m", t.apex_from_a.x},
+      {"apex_y_m", t.apex_from_a.y},
+      {"landing_x_m", t.landing_from_a.x},
+      {"landing_y_m", t.landing_from_a.y},
+      {"detachment_drum_m", {t.detachment_drum.x, t.detachment_drum.y}},
+      {"landing_drum_m", {t.landing_drum.x, t.landing_drum.y}},
+      {"detachment_polar_angle_deg", t.detachment_polar_angle_rad * deg},
+      {"landing_polar_angle_deg", t.landing_polar_angle_rad * deg},
+      {"apex_time_s", t.apex_time_s},
+      {"flight_time_s", t.flight_time_s},
+      {"drop_height_m", t.drop_height_m},
+      {"impact_vx_m_s", t.impact_vx_m_s},
+      {"impact_vy_m_s", t.impact_vy_m_s},
+      {"impact_speed_m_s", t.impact_speed_m_s},
+      {"impact_energy_per_kg_J", t.impact_energy_per_kg_J},
+      {"ball_mass_kg", t.mass_kg},
+      {"impact_energy_J", t.impact_energy_J},
+  };
+}
+
+void print_table(const TheoryInputs& in, const std::vector<BallTrajectory>& rows) {
+  const double omega_c = sagmill::analytic::critical_speed_rad_s(in.radius_m, in.gravity_m_s2);
+  std::printf("%s\n", sagmill::io::provenance_comment("sag_theory", in.config_hash).c_str());
+  std::printf("# drum radius R = %.4g m, g = %.6g m/s^2, ball mass %.4g kg\n", in.radius_m,
+              in.gravity_m_s2, in.mass_kg);
+  std::printf("# critical speed: %.4f rad/s = %.3f rpm (paper's 30/sqrt(R): %.3f rpm)\n", omega_c,
+              omega_c * 60.0 / (2.0 * M_PI),
+              sagmill::analytic::paper_critical_speed_rpm(in.radius_m));
+  std::printf("# paper frame (Fig. 4): landing B relative to detachment A, x along the flight\n");
+  std::printf("%9s %7s %6s %8s %8s %8s %7s %8s %9s %10s\n", "w[rad/s]", "rpm", "%crit", "alpha[°]",
+              "xB[m]", "yB[m]", "H[m]", "t_fl[s]", "vB[m/s]", "E/m[J/kg]");
+  for (const auto& t : rows) {
+    std::printf("%9.4f %7.3f %6.1f %8.3f %8.4f %8.4f %7.4f %8.4f %9.4f %10.4f\n", t.omega_rad_s,
+                t.omega_rad_s * 60.0 / (2.0 * M_PI), 100.0 * t.fraction_of_critical,
+                t.detachment_angle_rad * 180.0 / M_PI, t.landing_from_a.x, t.landing_from_a.y,
+                t.drop_height_m, t.flight_time_s, t.impact_speed_m_s, t.impact_energy_per_kg_J);
+  }
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "sag_theory: the paper's §2 ball-trajectory model (Eqs. 1-12), SI units.\n"
+      "With no arguments: the paper's 6 m drum over its swept speed range."};
+  std::optional<double> radius, diameter, speed, from, to, step, mass, gravity;
+  std::string config_path;
+  bool json = false;
+  bool version = false;
+  app.add_option("--config", config_path, "TOML defaults (default: data/theory.toml)");
+  app.add_option("--radius", radius, "drum radius R (m)");
+  app.add_option("--diameter", diameter, "drum diameter (m); alternative to --radius")
+      ->excludes("--radius");
+  app.add_option("--speed", speed, "one drum speed (rad/s)");
+  app.add_option("--from", from, "first speed of a table (rad/s)")->excludes("--speed");
+  app.add_option("--to", to, "last speed of a table (rad/s)")->excludes("--speed");
+  app.add_option("--step", step, "speed step of a table (rad/s)")->excludes("--speed");
+  app.add_option("--mass", mass, "ball mass (kg); default from the config's ball");
+  app.add_option("--gravity", gravity, "gravitational acceleration (m/s^2)");
+  app.add_flag("--json", json, "print JSON instead of a text table");
+  app.add_flag("--version", version, "print the version and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? sagmill::app::kOk : sagmill::app::kBadInput;
+  }
+  if (version) {
+    std::cout << "sag_theory " << sagmill::io::provenance_json("sag_theory", "").dump() << '\n';
+    return 0;
+  }
+
+  const auto cfg = sagmill::io::Config::load_file(config_path.empty()
+                                                      ? sagmill::io::find_data_file("theory.toml")
+                                                      : std::filesystem::path(config_path));
+  const auto root = cfg.root();
+  using sagmill::io::Range;
+  const double cfg_diameter = root.section("drum").get_double("diameter_m", 6.0, Range::positive());
+  const auto sp = root.section("speed");
+  const double cfg_min = sp.get_double("min_rad_s", 1.28, Range::non_negative());
+  const double cfg_max = sp.get_double("max_rad_s", 1.64, Range::non_negative());
+  const double cfg_step = sp.get_double("step_rad_s", 0.04, Range::positive());
+  const auto ball = root.section("ball");
+  const double ball_d = ball.get_double("diameter_m", 0.1, Range::positive());
+  const double ball_rho = ball.get_double("density_kg_m3", 7850.0, Range::positive());
+  const double cfg_g =
+      root.section("physics").get_double("gravity_m_s2", 9.80665, Range::positive());
+  cfg.reject_unknown_keys();
+
+  TheoryInputs in;
+  in.radius_m = radius ? *radius : (diameter ? *diameter : cfg_diameter) / 2.0;
+  in.gravity_m_s2 = gravity.value_or(cfg_g);
+  in.mass_kg = mass.value_or(ball_rho * M_PI / 6.0 * ball_d * ball_d * ball_d);
+  if (speed) {
+    in.speeds_rad_s = {*speed};
+  } else {
+    const double lo = from.value_or(cfg_min), hi = to.value_or(cfg_max),
+                 dw = step.value_or(cfg_step);
+    if (!(dw > 0.0) || !std::isfinite(dw)) throw InputError("--step must be > 0");
+    if (!(hi >= lo)) throw InputError("--to must be >= --from");
+    const auto n = static_cast<long>(std::floor((hi - lo) / dw + 1e-9));
+    if (n > 100000) throw InputError("the table would have more than 100000 rows");
+    for (long i = 0; i <= n; ++i)
+      in.speeds_rad_s.push_back(lo + static_cast<double>(i) * dw);
+  }
+  // The hash covers the config text and every effective input.
+  char effective[256];
+  std::snprintf(effective, sizeof effective, "|R=%.17g|g=%.17g|m=%.17g|n=%zu|w0=%.17g", in.radius_m,
+                in.gravity_m_s2, in.mass_kg, in.speeds_rad_s.size(), in.speeds_rad_s.front());
+  in.config_hash = sagmill::io::content_hash(cfg.text() + effective);
+
+  std::vector<BallTrajectory> rows;
+  for (const double w : in.speeds_rad_s) {
+    rows.push_back(sagmill::analytic::ball_trajectory(in.radius_m, w, in.mass_kg, in.gravity_m_s2));
+  }
+  if (json) {
+    const auto generator = sagmill::io::provenance_json("sag_theory", in.config_hash);
+    nlohmann::json out;
+    if (speed) {
+      out = to_json(rows.front());
+    } else {
+      out["rows"] = nlohmann::json::array();
+      for (const auto& t : rows)
+        out["rows"].push_back(to_json(t));
+    }
+    out["generator"] = generator;
+    std::cout << out.dump(2) << '\n';
+  } else {
+    print_table(in, rows);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return sagmill::app::run_guarded("sag_theory", [&] { return run(argc, argv); });
+}

@@ -1,0 +1,30 @@
+# User-facing build options. Everything is off or portable by default so that the
+# binaries run on any x86-64 HPC node.
+option(SAGMILL_BUILD_TESTS "Build the GoogleTest suite (ctest)" ON)
+option(SAGMILL_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+option(SAGMILL_WITH_MPI "Distribute sweeps over MPI ranks (needs libopenmpi-dev)" OFF)
+option(SAGMILL_NATIVE "Tune for the build machine's CPU (-march=native); not portable" OFF)
+option(SAGMILL_WERROR "Treat compiler warnings as errors (CI sets this)" OFF)
+set(SAGMILL_SANITIZE "" CACHE STRING "Sanitizer build: empty, address, undefined or thread")
+set_property(CACHE SAGMILL_SANITIZE PROPERTY STRINGS "" address undefined thread)
+
+if(SAGMILL_SANITIZE AND NOT SAGMILL_SANITIZE MATCHES "^(address|undefined|thread)$")
+  message(FATAL_ERROR "SAGMILL_SANITIZE='${SAGMILL_SANITIZE}': allowed are address, undefined, thread")
+endif()
+
+# Flags applied to every sagmill target (not to consumers).
+add_library(sagmill_build_flags INTERFACE)
+target_compile_options(sagmill_build_flags INTERFACE
+  -Wall -Wextra -Wpedantic $<$<BOOL:${SAGMILL_WERROR}>:-Werror>)
+if(SAGMILL_NATIVE)
+  target_compile_options(sagmill_build_flags INTERFACE -march=native)
+endif()
+if(SAGMILL_SANITIZE)
+  set(_san "-fsanitize=${SAGMILL_SANITIZE}")
+  if(SAGMILL_SANITIZE STREQUAL "undefined")
+    set(_san "${_san};-fno-sanitize-recover=undefined")
+  endif()
+  target_compile_options(sagmill_build_flags INTERFACE ${_san} -fno-omit-frame-pointer -g)
+  target_link_options(sagmill_build_flags INTERFACE ${_san})
+endif()
+install(TARGETS sagmill_build_flags EXPORT sagmillTargets)

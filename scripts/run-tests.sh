@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds sagmill with warnings as errors, and runs the whole
+# test suite except the studies labelled 'slow' (run those with: ctest --test-dir
+# build -L slow). The build goes to build/ (override with SAGMILL_BUILD_DIR).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+build="${SAGMILL_BUILD_DIR:-build}"
+jobs="${SAGMILL_JOBS:-2}"
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSAGMILL_WERROR=ON \
+  -DSAGMILL_BUILD_TESTS=ON -DSAGMILL_BUILD_BENCHMARKS=ON
+cmake --build "$build" -j "$jobs"
+ctest --test-dir "$build" -LE slow -j "$jobs" --output-on-failure --timeout 1200

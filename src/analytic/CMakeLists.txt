@@ -1,0 +1,3 @@
+sagmill_add_module(analytic
+  SOURCES ball_trajectory.cpp critical_speed.cpp
+  PUBLIC_DEPS sagmill::io)

@@ -1,0 +1,341 @@
+#include "sagmill/io/config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "sagmill/io/atomic_file.hpp"
+#include "sagmill/io/csv.hpp"
+#include "sagmill/io/error.hpp"
+
+namespace sagmill::io {
+
+struct ConfigState {
+  std::string source;
+  std::string text;
+  toml::table table;
+  // For every table path: the keys some getter asked for (present or not).
+  std::map<std::string, std::set<std::string>> asked;
+};
+
+namespace {
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string describe_node(const toml::node& node) {
+  std::ostringstream out;
+  node.visit([&out](const auto& value) {
+    if constexpr (toml::is_string<decltype(value)>) {
+      out << '"' << value.get() << '"';
+    } else {
+      out << value;
+    }
+  });
+  return out.str();
+}
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
+  }
+}
+
+}  // namespace
+
+bool Range::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (min_open ? v <= min : v < min) return false;
+  if (max_open ? v >= max : v > max) return false;
+  return true;
+}
+
+std::string Range::describe() const {
+  const bool lo = std::isfinite(min), hi = std::isfinite(max);
+  if (!lo && !hi) return "a finite number";
+  if (lo && !hi) return std::string(min_open ? "> " : ">= ") + format_double(min);
+  if (!lo && hi) return std::string(max_open ? "< " : "<= ") + format_double(max);
+  return std::string(min_open ? "(" : "[") + format_double(min) + ", " + format_double(max) +
+         (max_open ? ")" : "]");
+}
+
+std::optional<std::string> nearest_word(std::string_view word,
+                                        const std::vector<std::string>& candidates) {
+  std::optional<std::string> best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  if (!best) return std::nullopt;
+  const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
+  if (best_d > limit) return std::nullopt;
+  return best;
+}
+
+ConfigSection::ConfigSection(std::shared_ptr<ConfigState> state, const toml::table* table,
+                             std::string path)
+    : state_(std::move(state)), table_(table), path_(std::move(path)) {}
+
+const std::string& ConfigSection::source() const {
+  return state_->source;
+}
+
+std::string ConfigSection::full_key(std::string_view key) const {
+  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+}
+
+std::string ConfigSection::where(std::string_view key) const {
+  return state_->source + ": key '" + full_key(key) + "'";
+}
+
+void ConfigSection::note(std::string_view key) const {
+  state_->asked[path_].insert(std::string(key));
+}
+
+bool ConfigSection::has(std::string_view key) const {
+  note(key);
+  return table_ && table_->contains(key);
+}
+
+double ConfigSection::get_double(std::string_view key, double fallback, Range range) const {
+  note(key);
+  const toml::node* node = table_ ? table_->get(key) : nullptr;
+  double value = fallback;
+  if (node) {
+    if (auto v = node->value_exact<double>()) {
+      value = *v;
+    } else if (auto i = node->value_exact<std::int64_t>()) {
+      value = static_cast<double>(*i);
+    } else {
+      throw InputError(where(key) + ": expected a number, got " + type_name(*node) + " (" +
+                       describe_node(*node) + ")");
+    }
+  }
+  if (!range.contains(value)) {
+    throw InputError(where(key) + ": value " + format_double(value) + " is not allowed; expected " +
+                     range.describe());
+  }
+  return value;
+}
+
+double ConfigSection::require_double(std::string_view key, Range range) const {
+  if (!has(key)) throw InputError(where(key) + ": required key is missing");
+  return get_double(key, 0.0, range);
+}
+
+std::int64_t ConfigSection::get_int(std::string_view key, std::int64_t fallback, std::int64_t min,
+                                    std::int64_t max) const {
+  note(key);
+  const toml::node* node = table_ ? table_->get(key) : nullptr;
+  std::int64_t value = fallback;
+  if (node) {
+    if (auto i = node->value_exact<std::int64_t>()) {
+      value = *i;
+    } else {
+      throw InputError(where(key) + ": expected an integer, got " + type_name(*node) + " (" +
+                       describe_node(*node) + ")");
+    }
+  }
+  if (value < min || value > max) {
+    throw InputError(where(key) + ": value " + std::to_string(value) +
+                     " is not allowed; expected [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "]");
+  }
+  return value;
+}
+
+bool ConfigSection::get_bool(std::string_view key, bool fallback) const {
+  note(key);
+  const toml::node* node = table_ ? table_->get(key) : nullptr;
+  if (!node) return fallback;
+  if (auto b = node->value_exact<bool>()) return *b;
+  throw InputError(where(key) + ": expected true or false, got " + type_name(*node) + " (" +
+                   describe_node(*node) + ")");
+}
+
+std::string ConfigSection::get_string(std::string_view key, std::string fallback,
+                                      const std::vector<std::string>& allowed) const {
+  note(key);
+  const toml::node* node = table_ ? table_->get(key) : nullptr;
+  std::string value = std::move(fallback);
+  if (node) {
+    if (auto s = node->value_exact<std::string>()) {
+      value = *s;
+    } else {
+      throw InputError(where(key) + ": expected a string, got " + type_name(*node) + " (" +
+                       describe_node(*node) + ")");
+    }
+  }
+  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+    std::string list;
+    for (const auto& a : allowed)
+      list += (list.empty() ? "" : ", ") + a;
+    std::string msg =
+        where(key) + ": value \"" + value + "\" is not allowed; expected one of: " + list;
+    if (auto near = nearest_word(value, allowed)) msg += " (did you mean \"" + *near + "\"?)";
+    throw InputError(msg);
+  }
+  return value;
+}
+
+std::vector<double> ConfigSection::get_double_array(std::string_view key,
+                                                    std::vector<double> fallback,
+                                                    Range range) const {
+  note(key);
+  const toml::node* node = table_ ? table_->get(key) : nullptr;
+  std::vector<double> values = std::move(fallback);
+  if (node) {
+    const toml::array* arr = node->as_array();
+    if (!arr) {
+      throw InputError(where(key) + ": expected an array of numbers, got " + type_name(*node));
+    }
+    values.clear();
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const toml::node& el = *arr->get(i);
+      if (auto v = el.value_exact<double>()) {
+        values.push_back(*v);
+      } else if (auto n = el.value_exact<std::int64_t>()) {
+        values.push_back(static_cast<double>(*n));
+      } else {
+        throw InputError(where(key) + "[" + std::to_string(i) + "]: expected a number, got " +
+                         type_name(el));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!range.contains(values[i])) {
+      throw InputError(where(key) + "[" + std::to_string(i) + "]: value " +
+                       format_double(values[i]) + " is not allowed; expected " + range.describe());
+    }
+  }
+  return values;
+}
+
+ConfigSection ConfigSection::section(std::string_view key) const {
+  note(key);
+  const toml::node* node = table_ ? table_->get(key) : nullptr;
+  if (node && !node->is_table()) {
+    throw InputError(where(key) + ": expected a table ([" + full_key(key) + "]), got " +
+                     type_name(*node));
+  }
+  return ConfigSection(state_, node ? node->as_table() : nullptr, full_key(key));
+}
+
+std::vector<ConfigSection> ConfigSection::section_array(std::string_view key) const {
+  note(key);
+  std::vector<ConfigSection> out;
+  const toml::node* node = table_ ? table_->get(key) : nullptr;
+  if (!node) return out;
+  const toml::array* arr = node->as_array();
+  if (!arr || !arr->is_array_of_tables()) {
+    throw InputError(where(key) + ": expected an array of tables ([[" + full_key(key) + "]])");
+  }
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    out.push_back(ConfigSection(state_, arr->get(i)->as_table(),
+                                full_key(key) + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+Config Config::load_file(const std::filesystem::path& path) {
+  return parse(read_file(path, 16u << 20), path.string());
+}
+
+Config Config::parse(std::string_view text, std::string source) {
+  Config cfg;
+  cfg.state_ = std::make_shared<ConfigState>();
+  cfg.state_->source = std::move(source);
+  cfg.state_->text = std::string(text);
+  try {
+    cfg.state_->table = toml::parse(cfg.state_->text, cfg.state_->source);
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    throw InputError(cfg.state_->source + ":" + std::to_string(where.line) + ":" +
+                     std::to_string(where.column) +
+                     ": TOML syntax error: " + std::string(e.description()));
+  }
+  return cfg;
+}
+
+ConfigSection Config::root() const {
+  return ConfigSection(state_, &state_->table, "");
+}
+const std::string& Config::source() const {
+  return state_->source;
+}
+const std::string& Config::text() const {
+  return state_->text;
+}
+
+namespace {
+
+void check_table(const ConfigState& state, const toml::table& table, const std::string& path) {
+  const auto it = state.asked.find(path);
+  const std::set<std::string> none;
+  const std::set<std::string>& asked = it == state.asked.end() ? none : it->second;
+  for (const auto& [k, node] : table) {
+    const std::string key(k.str());
+    const std::string full = path.empty() ? key : path + "." + key;
+    if (!asked.count(key)) {
+      std::string msg = state.source + ": unknown key '" + full + "'";
+      const std::vector<std::string> known(asked.begin(), asked.end());
+      if (auto near = nearest_word(key, known)) {
+        msg += " (did you mean '" + (path.empty() ? *near : path + "." + *near) + "'?)";
+      } else if (!known.empty()) {
+        std::string list;
+        for (const auto& a : known)
+          list += (list.empty() ? "" : ", ") + a;
+        msg += "; known keys here: " + list;
+      }
+      throw InputError(msg);
+    }
+    if (const toml::table* sub = node.as_table()) {
+      check_table(state, *sub, full);
+    } else if (const toml::array* arr = node.as_array(); arr && arr->is_array_of_tables()) {
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        check_table(state, *arr->get(i)->as_table(), full + "[" + std::to_string(i) + "]");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void Config::reject_unknown_keys() const {
+  check_table(*state_, state_->table, "");
+}
+
+}  // namespace sagmill::io

@@ -1,0 +1,19 @@
+include(GoogleTest)
+
+# Helpers shared by the test programs (running an app, temporary folders).
+add_library(sagmill_test_support STATIC common/test_support.cpp)
+target_include_directories(sagmill_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(sagmill_test_support PUBLIC GTest::gtest sagmill::io PRIVATE sagmill_build_flags)
+target_compile_definitions(sagmill_test_support PUBLIC
+  SAGMILL_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/apps"
+  SAGMILL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+foreach(module IN LISTS SAGMILL_PRESENT_MODULES)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
+    add_subdirectory(${module})
+  endif()
+endforeach()
+add_subdirectory(integration)
+if(SAGMILL_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,26 @@
+# Integration tests: the apps run as a user runs them, and the installed package is
+# consumed by an outside CMake project.
+set(SAGMILL_INTEGRATION_SOURCES test_sag_theory.cpp)
+foreach(extra test_sag_dem.cpp test_sag_sweep.cpp test_sag_fit.cpp test_sag_control.cpp)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${extra}")
+    list(APPEND SAGMILL_INTEGRATION_SOURCES ${extra})
+  endif()
+endforeach()
+sagmill_add_gtest(test_integration
+  SOURCES ${SAGMILL_INTEGRATION_SOURCES}
+  DEPS sagmill::io nlohmann_json::nlohmann_json
+  LABELS integration)
+# The apps must be built before their tests run.
+foreach(app sag_theory sag_dem sag_sweep sag_fit sag_control)
+  if(TARGET ${app})
+    add_dependencies(test_integration ${app})
+  endif()
+endforeach()
+
+add_test(NAME consumer_project
+  COMMAND ${CMAKE_COMMAND}
+    -DSAGMILL_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-test
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(consumer_project PROPERTIES LABELS integration TIMEOUT 900)

@@ -1,0 +1,4 @@
+sagmill_add_gtest(test_io
+  SOURCES test_atomic_file.cpp test_config.cpp test_csv.cpp test_provenance.cpp
+  DEPS sagmill::io
+  LABELS unit)
