@@ -1,0 +1,2 @@
+file(GLOB SAGMILL_RSM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+sagmill_add_gtest(test_rsm SOURCES ${SAGMILL_RSM_TESTS} DEPS sagmill::rsm LABELS unit)
