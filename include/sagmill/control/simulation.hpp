@@ -1,0 +1,58 @@
+#pragma once
+// A closed-loop run: discrete-time speed controller (and, in current-loop mode, a
+// discrete dq current PI with decoupling and a voltage limit) at a fixed sample period,
+// zero-order hold, and the plant integrated by CVODE between samples.
+#include <string>
+#include <vector>
+
+#include "sagmill/control/load_torque.hpp"
+#include "sagmill/control/motor.hpp"
+#include "sagmill/control/plant_integrator.hpp"
+#include "sagmill/control/speed_controller.hpp"
+
+namespace sagmill::control {
+
+/// Inner current loop: v = PI(i* - i) + decoupling (v_d: -w_e L i_q; v_q: w_e (L i_d + psi)),
+/// gains by pole-zero cancellation kp = L w_c, ki = R w_c; the voltage vector is
+/// scaled back to the voltage limit, and the PI integrators are frozen while limited.
+struct CurrentLoopParams {
+  CurrentMode mode = CurrentMode::kIdeal;
+  double bandwidth_rad_s = 2000.0;  ///< w_c
+};
+
+struct SimulationSetup {
+  MotorParams motor;
+  CurrentLoopParams current_loop;
+  ControllerParams controller;  ///< model_gain and output limit are filled from motor
+  LoadTorque load = LoadTorque::constant(0.0);
+  SolverOptions solver;
+  double target_speed = 0.0;   ///< w0, in the controlled frame (rad/s)
+  double initial_speed = 0.0;  ///< controlled frame (rad/s)
+  double duration_s = 1.0;
+  /// Throws InputError for bad parameters and for a target the motor cannot reach
+  /// (speed rating, voltage at the steady state, torque at the steady state).
+  void validate() const;
+};
+
+/// One row per sample instant t_k = k T_s (k = 0..N); quantities at t_k, the input
+/// columns (iq_ref, vd, vq) are the values held over [t_k, t_k+1).
+struct TimeSeries {
+  std::vector<double> t, speed, target, omega_m, iq_ref, id, iq, torque_e, torque_load, surface, vd,
+      vq;
+  std::size_t size() const { return t.size(); }
+};
+
+struct SimulationResult {
+  TimeSeries series;
+  SolverStats stats;
+  double wall_time_s = 0.0;
+  std::size_t samples = 0;
+};
+
+SimulationResult simulate(const SimulationSetup& setup);
+
+/// Steady-state check of the reach: throws InputError explaining which limit the target
+/// violates. `load_torque_n_m` is the largest load the run will see.
+void check_reachable(const MotorParams& motor, double target_speed, double load_torque_n_m);
+
+}  // namespace sagmill::control
