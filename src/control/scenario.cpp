@@ -150,13 +150,12 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
   setup.controller.smc.k = smc.get_double("k", 5.0, Range::positive());
   setup.controller.smc.epsilon = smc.get_double("epsilon", 0.1, Range::positive());
   setup.controller.smc.boundary_layer = smc.get_double("boundary_layer", 1.0, Range::positive());
-  // PI speed loop: by default designed for a double real pole at -w_n on the model
-  // dw/dt = M i_q: kp = 2 w_n / M, ki = w_n^2 / M.
+  // PI speed loop: explicit gains, or designed from a bandwidth (design_pi).
   const auto pi = ctl.section("pi");
   const double wn = pi.get_double("bandwidth_rad_s", 40.0, Range::positive());
-  const double M = setup.motor.model_gain();
-  setup.controller.pi.kp = pi.get_double("kp", 2.0 * wn / M, Range::positive());
-  setup.controller.pi.ki = pi.get_double("ki", wn * wn / M, Range::non_negative());
+  const auto designed = design_pi(setup.motor.model_gain(), wn);
+  setup.controller.pi.kp = pi.get_double("kp", designed.kp, Range::positive());
+  setup.controller.pi.ki = pi.get_double("ki", designed.ki, Range::non_negative());
 
   setup.load = read_load(root.section("load"), path, target.gear_ratio);
 

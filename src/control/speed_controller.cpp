@@ -41,6 +41,12 @@ double sign(double s) {
 }
 }  // namespace
 
+PiGains design_pi(double model_gain, double bandwidth_rad_s) {
+  require_positive("controller model gain M", model_gain);
+  require_positive("controller.pi.bandwidth_rad_s", bandwidth_rad_s);
+  return {2.0 * bandwidth_rad_s / model_gain, bandwidth_rad_s * bandwidth_rad_s / model_gain};
+}
+
 void ControllerParams::validate() const {
   require_positive("controller.sample_period_s", sample_period_s);
   require_positive("controller model gain M", model_gain);

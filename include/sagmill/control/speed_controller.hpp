@@ -40,6 +40,10 @@ struct PiGains {
   double ki = 0.0;  ///< A per rad
 };
 
+/// PI gains for a double real closed-loop pole at -w_n on the model dw/dt = M i_q:
+/// kp = 2 w_n / M, ki = w_n^2 / M.
+PiGains design_pi(double model_gain, double bandwidth_rad_s);
+
 struct ControllerParams {
   ControllerKind kind = ControllerKind::kImproved;
   SmcGains smc;

@@ -1,0 +1,6 @@
+file(GLOB SAGMILL_CONTROL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+sagmill_add_gtest(test_control SOURCES ${SAGMILL_CONTROL_UNIT_TESTS} DEPS sagmill::control
+  LABELS unit)
+file(GLOB SAGMILL_CONTROL_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validate_*.cpp)
+sagmill_add_gtest(validate_control SOURCES ${SAGMILL_CONTROL_VALIDATION_TESTS}
+  DEPS sagmill::control LABELS validation)
