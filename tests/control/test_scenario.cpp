@@ -58,6 +58,16 @@ TEST(Scenario, StartAtTargetAndDisturbance) {
   EXPECT_EQ(sc.setup.load.kind(), LoadKind::kStep);
 }
 
+TEST(Scenario, MillSideTorqueTableIsReferredThroughTheGear) {
+  const auto sc = load_scenario(sagmill::io::find_data_file("scenarios/mill-drive.toml"));
+  EXPECT_EQ(sc.setup.load.kind(), LoadKind::kTableSpeed);
+  EXPECT_EQ(sc.setup.motor.frame, SpeedFrame::kMechanical);
+  EXPECT_EQ(sc.setup.current_loop.mode, CurrentMode::kPiLoop);
+  // Mill speed 1.1 rad/s lies halfway between the rows (0.8, 8.0) and (1.4, 11.0).
+  EXPECT_NEAR(sc.setup.load.torque(0.0, 30.0 * 1.1), 9.5 / 30.0, 1e-12);
+  EXPECT_NEAR(sc.setup.load.d_torque_d_speed(0.0, 30.0 * 1.1), 3.0 / 0.6 / 30.0 / 30.0, 1e-12);
+}
+
 TEST(Scenario, BadInputIsAClearInputError) {
   EXPECT_NE(message_of("[motor]\ninertia_kg_m2 = 0.0\n").find("motor.inertia_kg_m2"),
             std::string::npos);
@@ -66,6 +76,8 @@ TEST(Scenario, BadInputIsAClearInputError) {
   EXPECT_NE(message_of("[controller]\nsample_period_s = 0.0\n").find("controller.sample_period_s"),
             std::string::npos);
   EXPECT_NE(message_of("[[run]]\ncontroller = \"fuzzy\"\n").find("traditional"), std::string::npos);
+  EXPECT_NE(message_of("[load]\ntype = \"table\"\nfile = \"/no/such.csv\"\n").find("/no/such.csv"),
+            std::string::npos);
   EXPECT_NE(message_of("[motor]\nflux_wbb = 0.2\n").find("did you mean"), std::string::npos);
   EXPECT_NE(message_of("[scenario]\nstart_at_target = true\ninitial_speed_rad_s = 3.0\n")
                 .find("not both"),

@@ -105,6 +105,20 @@ TEST(PaperScenarios, SteadyStateChatteringIsBelowATenthOfARadPerSecond) {
   }
 }
 
+TEST(MillDrive, CurrentLoopAndSpeedDependentLoadReachTheEquilibrium) {
+  const auto sc = load_scenario(sagmill::io::find_data_file("scenarios/mill-drive.toml"));
+  for (auto kind : sc.controllers) {
+    const auto r = simulate(setup_for(sc, kind));
+    const double w = sc.setup.target_speed;  // mechanical frame
+    // Equilibrium J dw/dt = 0: T_e = T_L(w) + B w, and i_d -> 0 under the current loop.
+    const double te = sc.setup.load.torque(0.0, w) + sc.setup.motor.viscous_friction_n_m_s * w;
+    EXPECT_NEAR(r.series.speed.back(), w, 0.002 * w) << to_string(kind);
+    EXPECT_NEAR(r.series.torque_e.back(), te, 1e-3 * te) << to_string(kind);
+    EXPECT_NEAR(r.series.id.back(), 0.0, 1e-3) << to_string(kind);
+    EXPECT_NEAR(r.series.iq.back(), r.series.iq_ref.back(), 1e-3) << to_string(kind);
+  }
+}
+
 TEST(PaperScenarios, SpeedRecoversAfterTheStepDisturbance) {
   const auto sc = load_scenario(sagmill::io::find_data_file("scenarios/paper-disturbance.toml"));
   ASSERT_EQ(sc.metrics.disturbance_time_s, 1.0);
