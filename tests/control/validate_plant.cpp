@@ -155,3 +155,25 @@ TEST(ClosedLoop, CvodeSimulationMatchesAnRk4ZeroOrderHoldLoop) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace sagmill::control;
+
+TEST(ClosedLoop, KeepingTheBdfHistoryAcrossSamplesAgreesWithRestarts) {
+  for (auto mode : {CurrentMode::kIdeal, CurrentMode::kPiLoop}) {
+    SimulationSetup s;
+    s.controller.kind = ControllerKind::kImproved;
+    s.current_loop.mode = mode;
+    s.target_speed = 48.0;
+    s.initial_speed = 20.0;
+    s.duration_s = 1.0;
+    const auto with = simulate(s);
+    s.solver.reinit_each_sample = false;
+    const auto without = simulate(s);
+    EXPECT_NEAR(with.series.speed.back(), without.series.speed.back(), 1e-3);
+    EXPECT_LT(without.stats.reinits, with.stats.reinits);
+  }
+}
+
+}  // namespace
