@@ -202,11 +202,8 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
 
   // Validate every run before any starts.
   for (const auto kind : sc.controllers) {
-    auto s = setup_for(sc, kind);
-    s.controller.model_gain = s.motor.model_gain();
-    s.controller.output_limit_a = s.motor.current_limit_a;
     try {
-      s.validate();
+      setup_for(sc, kind).validate();
     } catch (const InputError& e) {
       throw InputError(path.string() + ": " + e.what());
     }

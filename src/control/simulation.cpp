@@ -40,9 +40,16 @@ void check_reachable(const MotorParams& m, double target_speed, double load_torq
   }
 }
 
+ControllerParams SimulationSetup::controller_params() const {
+  ControllerParams p = controller;
+  p.model_gain = motor.model_gain();
+  p.output_limit_a = motor.current_limit_a;
+  return p;
+}
+
 void SimulationSetup::validate() const {
   motor.validate();
-  controller.validate();
+  controller_params().validate();
   if (!(duration_s > 0.0) || !std::isfinite(duration_s))
     throw InputError("scenario.duration_s must be a finite number > 0");
   if (duration_s / controller.sample_period_s > 5e7)
@@ -94,10 +101,7 @@ void reserve(TimeSeries& s, std::size_t n) {
 
 }  // namespace
 
-SimulationResult simulate(const SimulationSetup& setup_in) {
-  SimulationSetup setup = setup_in;
-  setup.controller.model_gain = setup.motor.model_gain();
-  setup.controller.output_limit_a = setup.motor.current_limit_a;
+SimulationResult simulate(const SimulationSetup& setup) {
   setup.validate();
   const auto t_start = std::chrono::steady_clock::now();
 
@@ -115,7 +119,7 @@ SimulationResult simulate(const SimulationSetup& setup_in) {
   std::vector<double> y0 =
       mode == CurrentMode::kIdeal ? std::vector<double>{wm0} : std::vector<double>{0.0, iq0, wm0};
   PlantIntegrator plant(m, mode, &setup.load, setup.solver, 0.0, y0);
-  SpeedController speed_ctl(setup.controller);
+  SpeedController speed_ctl(setup.controller_params());
   speed_ctl.reset(setup.initial_speed, iq0);
   CurrentController current_ctl(m, setup.current_loop.bandwidth_rad_s, ts);
   current_ctl.preset(m.resistance_ohm * iq0);

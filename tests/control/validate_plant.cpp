@@ -131,9 +131,7 @@ TEST(ClosedLoop, CvodeSimulationMatchesAnRk4ZeroOrderHoldLoop) {
   const auto r = simulate(s);
 
   // The same loop with RK4 substeps instead of CVODE.
-  auto cp = s.controller;
-  cp.model_gain = s.motor.model_gain();
-  cp.output_limit_a = s.motor.current_limit_a;
+  const auto cp = s.controller_params();
   SpeedController ctl(cp);
   const double kappa = s.motor.frame_factor();
   std::vector<double> y = {s.initial_speed / kappa};

@@ -23,12 +23,14 @@ struct CurrentLoopParams {
 struct SimulationSetup {
   MotorParams motor;
   CurrentLoopParams current_loop;
-  ControllerParams controller;  ///< model_gain and output limit are filled from motor
+  ControllerParams controller;  ///< model_gain and output limit come from motor
   LoadTorque load = LoadTorque::constant(0.0);
   SolverOptions solver;
   double target_speed = 0.0;   ///< w0, in the controlled frame (rad/s)
   double initial_speed = 0.0;  ///< controlled frame (rad/s)
   double duration_s = 1.0;
+  /// `controller` with M = motor.model_gain() and the limit motor.current_limit_a.
+  ControllerParams controller_params() const;
   /// Throws InputError for bad parameters and for a target the motor cannot reach
   /// (speed rating, voltage at the steady state, torque at the steady state).
   void validate() const;
