@@ -72,7 +72,8 @@ void SpeedController::reset(double speed, double iq0) {
   prev_speed_ = speed;
   first_ = true;
   const double lim = p_.output_limit_a;
-  integral_ = p_.kind == ControllerKind::kPi ? 0.0 : std::clamp(iq0, -lim, lim);
+  // Bumpless start: the SMC integral is i_q itself, the PI integral carries i_q at e = 0.
+  integral_ = std::clamp(iq0, -lim, lim);
   trace_ = ControllerTrace{};
   trace_.output = integral_;
 }

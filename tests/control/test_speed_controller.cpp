@@ -86,6 +86,15 @@ TEST(SpeedController, PiIsProportionalPlusIntegral) {
   EXPECT_NEAR(ctl.update(48.0, 42.0), 0.1 * 6.0 + 2.0 * 1e-4 * 14.0, 1e-15);
 }
 
+TEST(SpeedController, StartIsBumplessForEveryLaw) {
+  for (auto kind : {ControllerKind::kTraditional, ControllerKind::kImproved,
+                    ControllerKind::kBoundaryLayer, ControllerKind::kPi}) {
+    SpeedController ctl(paper(kind));
+    ctl.reset(48.0, 1.5);  // at the target, carrying a load with 1.5 A
+    EXPECT_NEAR(ctl.update(48.0, 48.0), 1.5, 1e-6) << to_string(kind);
+  }
+}
+
 TEST(SpeedController, BadNamesAndParametersAreInputErrors) {
   try {
     controller_from_string("improvd");

@@ -66,7 +66,8 @@ struct ControllerTrace {
 class SpeedController {
  public:
   explicit SpeedController(const ControllerParams& params);
-  /// Starts from rest of the controller state: previous speed = `speed`, i_q* = iq0.
+  /// Starts the controller at a steady `speed` with output i_q* = iq0 (bumpless: the run
+  /// starts in equilibrium, so both the SMC integral and the PI integral start at iq0).
   void reset(double speed, double iq0);
   /// One sample: measured controlled speed `w` and target `w0`; returns i_q*.
   double update(double w0, double w);
