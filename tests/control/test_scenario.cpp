@@ -68,6 +68,17 @@ TEST(Scenario, MillSideTorqueTableIsReferredThroughTheGear) {
   EXPECT_NEAR(sc.setup.load.d_torque_d_speed(0.0, 30.0 * 1.1), 3.0 / 0.6 / 30.0 / 30.0, 1e-12);
 }
 
+TEST(Scenario, TimeTableFromACsvNextToTheScenario) {
+  sagmill::test::TempDir dir;
+  sagmill::io::write_file_atomically(dir / "load.csv", "# comment\nt_s,torque_n_m\n0,0\n1,2\n");
+  sagmill::io::write_file_atomically(dir / "s.toml",
+                                     "[load]\ntype = \"table\"\nfile = \"load.csv\"\n");
+  const auto sc = load_scenario(dir / "s.toml");
+  EXPECT_EQ(sc.setup.load.kind(), LoadKind::kTableTime);
+  EXPECT_DOUBLE_EQ(sc.setup.load.torque(0.25, 0.0), 0.5);
+  EXPECT_EQ(sc.setup.load.breakpoints().size(), 2u);
+}
+
 TEST(Scenario, BadInputIsAClearInputError) {
   EXPECT_NE(message_of("[motor]\ninertia_kg_m2 = 0.0\n").find("motor.inertia_kg_m2"),
             std::string::npos);
