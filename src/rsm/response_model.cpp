@@ -13,7 +13,8 @@ std::size_t ResponseModel::factor_index(const std::string& name) const {
     if (factors[i].name == name) return i;
   }
   std::string list;
-  for (const auto& f : factors) list += (list.empty() ? "" : ", ") + f.name;
+  for (const auto& f : factors)
+    list += (list.empty() ? "" : ", ") + f.name;
   throw InputError("the model has no factor '" + name + "'; its factors are: " + list);
 }
 
@@ -33,7 +34,8 @@ double ResponseModel::predict(const std::map<std::string, double>& values) const
   for (const auto& t : terms) {
     double p = t.coefficient;
     for (std::size_t i = 0; i < factors.size(); ++i) {
-      for (int k = 0; k < t.powers[i]; ++k) p *= x[i];
+      for (int k = 0; k < t.powers[i]; ++k)
+        p *= x[i];
     }
     y += p;
   }

@@ -13,15 +13,15 @@
 namespace sagmill::rsm {
 
 struct Factor {
-  std::string name;  ///< column name, with its unit (e.g. "size_mm", "number")
-  double low = 0.0;  ///< design range in actual units; coded −1
+  std::string name;   ///< column name, with its unit (e.g. "size_mm", "number")
+  double low = 0.0;   ///< design range in actual units; coded −1
   double high = 0.0;  ///< coded +1
 };
 
 /// One term of the polynomial in actual units: the product of factors[i]^power[i].
 struct Term {
-  std::string key;            ///< "intercept", "a", "a*b", "a^2" (factor names)
-  std::vector<int> powers;    ///< one exponent per factor
+  std::string key;          ///< "intercept", "a", "a*b", "a^2" (factor names)
+  std::vector<int> powers;  ///< one exponent per factor
   double coefficient = 0.0;
 };
 
