@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/error.hpp"
 #include "sagmill/rsm/response_model.hpp"
-#include "sagmill/io/atomic_file.hpp"
 #include "test_support.hpp"
 
 namespace {
