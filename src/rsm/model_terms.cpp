@@ -2,39 +2,44 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "sagmill/io/error.hpp"
 #include "sagmill/rsm/design_data.hpp"
 
 namespace sagmill::rsm {
 
-std::string order_name(ModelOrder order) {
-  switch (order) {
-    case ModelOrder::linear:
-      return "linear";
-    case ModelOrder::two_factor_interaction:
-      return "2fi";
-    case ModelOrder::quadratic:
-      return "quadratic";
+namespace {
+
+struct OrderNames {
+  ModelOrder order;
+  const char* name;   // command line and model file
+  const char* title;  // Design-Expert's label
+};
+constexpr OrderNames kOrders[] = {{ModelOrder::linear, "linear", "Linear"},
+                                  {ModelOrder::two_factor_interaction, "2fi", "2FI"},
+                                  {ModelOrder::quadratic, "quadratic", "Quadratic"}};
+
+const OrderNames& names_of(ModelOrder order) {
+  for (const auto& o : kOrders) {
+    if (o.order == order) return o;
   }
-  return "?";
+  throw std::logic_error("unknown ModelOrder");
+}
+
+}  // namespace
+
+std::string order_name(ModelOrder order) {
+  return names_of(order).name;
 }
 
 std::string order_title(ModelOrder order) {
-  switch (order) {
-    case ModelOrder::linear:
-      return "Linear";
-    case ModelOrder::two_factor_interaction:
-      return "2FI";
-    case ModelOrder::quadratic:
-      return "Quadratic";
-  }
-  return "?";
+  return names_of(order).title;
 }
 
 ModelOrder parse_order(const std::string& name) {
-  for (auto o : {ModelOrder::linear, ModelOrder::two_factor_interaction, ModelOrder::quadratic}) {
-    if (name == order_name(o)) return o;
+  for (const auto& o : kOrders) {
+    if (name == o.name) return o.order;
   }
   throw InputError("unknown model order '" + name + "'; allowed: linear, 2fi, quadratic");
 }

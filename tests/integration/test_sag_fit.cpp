@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../rsm/model_file_keys.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "test_support.hpp"
 
@@ -47,26 +48,7 @@ TEST(SagFit, FitWritesTheModelAndPrintsTheReport) {
   }
   EXPECT_EQ(sagmill::io::read_file(dir / "r.txt"), r.out);
   const auto j = nlohmann::json::parse(sagmill::io::read_file(out));
-  for (const char* key : {"factors",
-                          "response",
-                          "n",
-                          "coefficients",
-                          "coded_coefficients",
-                          "std_errors",
-                          "p_values",
-                          "r2",
-                          "adj_r2",
-                          "pred_r2",
-                          "press",
-                          "model",
-                          "anova",
-                          "residual",
-                          "lack_of_fit",
-                          "pure_error",
-                          "stationary_point",
-                          "optimum",
-                          "version",
-                          "generator"}) {
+  for (const char* key : sagmill::rsm::testdata::kModelFileKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["n"], 81);

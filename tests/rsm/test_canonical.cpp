@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "model_file_keys.hpp"
 #include "rsm_test_data.hpp"
 #include "sagmill/io/error.hpp"
 #include "sagmill/rsm/canonical.hpp"
@@ -138,28 +139,7 @@ TEST(RsmModelFile, RoundTripPredictsAndGivesTheSameInterval) {
   opt.generator = {{"tool", "test"}, {"version", "0"}, {"git_revision", "x"}, {"config_hash", "h"}};
   const auto a = analyse(design(testdata::chem_react_csv(), {"time", "temp"}, "yield"), opt);
   const auto j = model_json(a);
-  for (const char* key : {"factors",
-                          "response",
-                          "n",
-                          "coefficients",
-                          "coded_coefficients",
-                          "std_errors",
-                          "p_values",
-                          "r2",
-                          "adj_r2",
-                          "pred_r2",
-                          "press",
-                          "model",
-                          "anova",
-                          "residual",
-                          "lack_of_fit",
-                          "pure_error",
-                          "stationary_point",
-                          "optimum",
-                          "version",
-                          "generator",
-                          "covariance",
-                          "fit_summary"}) {
+  for (const char* key : sagmill::rsm::testdata::kModelFileKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_TRUE(j["anova"].contains("type3"));
