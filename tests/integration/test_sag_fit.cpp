@@ -70,6 +70,24 @@ TEST(SagFit, FitWritesTheModelAndPrintsTheReport) {
   EXPECT_LT(best, 1.65);
 }
 
+TEST(SagFit, ProvenanceHashCoversTheDataAndTheOptions) {
+  TempDir dir;
+  auto hash_of = [&](const std::string& extra) {
+    const auto out = dir / "m.json";
+    const auto r = run_command(fit_command(demo_csv(), out.string(), extra));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(sagmill::io::read_file(out));
+    const std::string hash = j["generator"]["config_hash"];
+    // The report's first line carries the same hash.
+    EXPECT_NE(r.out.substr(0, r.out.find('\n')).find("config_hash=" + hash), std::string::npos);
+    return hash;
+  };
+  const auto a = hash_of("");
+  EXPECT_EQ(hash_of(""), a);
+  EXPECT_NE(hash_of("--level 0.9"), a);
+  EXPECT_NE(hash_of("--model 2fi"), a);
+}
+
 TEST(SagFit, PredictWithThePaperModelReproducesEq13) {
   const auto model = sagmill::test::data_path("models/paper-eq13.json");
   const auto r = run_command(app_path("sag_fit") + " predict --model '" + model +
