@@ -1,6 +1,7 @@
 #include "sagmill/rsm/design_data.hpp"
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "sagmill/io/csv.hpp"
@@ -17,15 +18,18 @@ Eigen::MatrixXd DesignData::coded() const {
   return z;
 }
 
-std::size_t DesignData::distinct_points() const {
-  std::set<std::vector<double>> points;
+std::vector<std::vector<Eigen::Index>> DesignData::replicate_groups() const {
+  std::map<std::vector<double>, std::vector<Eigen::Index>> groups;
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
-    std::vector<double> p(static_cast<std::size_t>(x.cols()));
+    std::vector<double> point(static_cast<std::size_t>(x.cols()));
     for (Eigen::Index j = 0; j < x.cols(); ++j)
-      p[static_cast<std::size_t>(j)] = x(i, j);
-    points.insert(std::move(p));
+      point[static_cast<std::size_t>(j)] = x(i, j);
+    groups[point].push_back(i);
   }
-  return points.size();
+  std::vector<std::vector<Eigen::Index>> out;
+  for (auto& [point, rows] : groups)
+    out.push_back(std::move(rows));
+  return out;
 }
 
 DesignData design_from_table(const io::CsvTable& table, const std::vector<std::string>& factors,

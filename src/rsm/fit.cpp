@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/students_t.hpp>
@@ -64,16 +63,10 @@ struct PureError {
 };
 
 PureError pure_error_of(const DesignData& d) {
-  std::map<std::vector<double>, std::vector<Eigen::Index>> groups;
-  for (Eigen::Index i = 0; i < d.x.rows(); ++i) {
-    std::vector<double> key;
-    for (Eigen::Index j = 0; j < d.x.cols(); ++j)
-      key.push_back(d.x(i, j));
-    groups[key].push_back(i);
-  }
   PureError pe;
+  const auto groups = d.replicate_groups();
   pe.points = groups.size();
-  for (const auto& [point, rows] : groups) {
+  for (const auto& rows : groups) {
     double mean = 0.0;
     for (const auto i : rows)
       mean += d.y(i);

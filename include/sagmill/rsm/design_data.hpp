@@ -26,8 +26,10 @@ struct DesignData {
   std::size_t runs() const { return static_cast<std::size_t>(y.size()); }
   /// Settings mapped to coded units: z = (x − centre) / half-range, column by column.
   Eigen::MatrixXd coded() const;
+  /// Runs grouped by identical factor settings (exact equality), in sorted order.
+  std::vector<std::vector<Eigen::Index>> replicate_groups() const;
   /// Number of distinct factor settings (exactly equal rows count once).
-  std::size_t distinct_points() const;
+  std::size_t distinct_points() const { return replicate_groups().size(); }
 };
 
 /// Centre and half-range of a factor's coding.
