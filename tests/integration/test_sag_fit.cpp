@@ -194,9 +194,9 @@ TEST(SagFit, BadCommandLinesFailWithExitCodeTwo) {
 }
 
 TEST(SagFit, PlotScriptWritesSurfaceAndContourPngs) {
-  if (run_command("/usr/bin/python3 -c 'import matplotlib'").exit_code != 0) {
-    GTEST_SKIP() << "Debian's python3-matplotlib is not installed";
-  }
+  // scripts/install-deps.sh installs python3-matplotlib: its absence is a failure.
+  ASSERT_EQ(run_command("/usr/bin/python3 -c 'import matplotlib'").exit_code, 0)
+      << "Debian's python3-matplotlib is not installed (run scripts/install-deps.sh)";
   TempDir dir;
   const auto model = dir / "m.json";
   ASSERT_EQ(run_command(fit_command(demo_csv(), model.string())).exit_code, 0);
