@@ -14,4 +14,18 @@ mkdir -p "$out"
 echo "== Stage 0: the paper's §2 ball-trajectory model on its 6 m drum (sag_theory)"
 "$build/apps/sag_theory" | tee "$out/theory.txt"
 "$build/apps/sag_theory" --json > "$out/theory.json"
+
+echo "== Stage 2: the paper's response surface, Eq. (13), at the paper's three cases (sag_fit)"
+for point in "number=7000,size_mm=65" "number=9000,size_mm=60" "number=7500,size_mm=90"; do
+  "$build/apps/sag_fit" predict --model data/models/paper-eq13.json --set "$point"
+done | tee "$out/eq13.txt"
+/usr/bin/python3 scripts/plot_rsm.py data/models/paper-eq13.json --out-dir "$out/rsm"
+
+echo "== Stage 3: the mill drive under sliding mode control, the paper's scenarios (sag_control)"
+for scenario in data/scenarios/paper-*.toml; do
+  name=$(basename "$scenario" .toml)
+  "$build/apps/sag_control" run "$scenario" --out "$out/control/$name"
+  /usr/bin/python3 scripts/plot_control.py "$out/control/$name"
+done
+
 echo "demo: outputs in $out/"
