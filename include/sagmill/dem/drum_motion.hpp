@@ -1,0 +1,87 @@
+#pragma once
+// Rotation of the drum about the z axis (through the origin). ω > 0 turns the drum
+// counter-clockwise seen from +z. The drum frame is the world frame turned by θ(t):
+//   r_world = Rz(θ) r_drum,   r_drum = Rz(−θ) r_world,
+// and a point fixed to the drum moves with v = ω ẑ × r = ω (−y, x, 0).
+#include <string>
+#include <vector>
+
+#include "sagmill/dem/vec3.hpp"
+
+namespace sagmill::io {
+class ConfigSection;
+}
+
+namespace sagmill::dem {
+
+/// A prescribed ω(t), piecewise linear: constant before the first and after the last
+/// point. θ(t) = ∫₀ᵗ ω dt is integrated exactly (trapezoids between the points).
+class OmegaSchedule {
+ public:
+  OmegaSchedule() : OmegaSchedule(constant(0.0)) {}
+  static OmegaSchedule constant(double omega_rad_s);
+  /// ω0 until t0, linear to ω1 at t1, ω1 after.
+  static OmegaSchedule ramp(double omega0_rad_s, double omega1_rad_s, double t0_s, double t1_s);
+  /// Points (t_k, ω_k) with strictly increasing t_k; InputError otherwise.
+  static OmegaSchedule piecewise_linear(std::vector<double> t_s, std::vector<double> omega_rad_s);
+
+  double omega(double t) const;
+  double angle(double t) const;
+  double max_abs_omega() const;
+  const std::vector<double>& times() const { return t_; }
+  const std::vector<double>& omegas() const { return w_; }
+
+ private:
+  std::vector<double> t_;
+  std::vector<double> w_;
+  std::vector<double> theta_;  // θ at each t_k
+};
+
+class RotatingFrame {
+ public:
+  enum class Mode { prescribed, driven };
+
+  /// Driven by a caller (e.g. a speed controller): ω is set with set_omega() and held
+  /// until the next set_time(); θ advances by ω·Δt.
+  RotatingFrame();
+  explicit RotatingFrame(OmegaSchedule schedule);
+
+  /// Reads [drum.motion]: mode = "constant" (omega_rad_s), "ramp" (omega_start_rad_s,
+  /// omega_rad_s, ramp_start_s, ramp_end_s), "schedule" (schedule_time_s,
+  /// schedule_omega_rad_s arrays) or "driven" (omega_rad_s = initial ω).
+  static RotatingFrame from_config(const io::ConfigSection& motion);
+
+  Mode mode() const { return mode_; }
+  /// Moves the frame to time t. Driven mode: t must not go backwards (InputError).
+  void set_time(double t);
+  /// Driven mode only (std::logic_error otherwise): ω from now on.
+  void set_omega(double omega_rad_s);
+  /// Restores a state (checkpoints): time, angle and, in driven mode, ω.
+  void set_state(double t, double theta, double omega_rad_s);
+
+  double time() const { return t_; }
+  double angle() const { return theta_; }
+  double omega() const { return omega_; }
+  const OmegaSchedule& schedule() const { return schedule_; }
+
+  Vec3 to_drum(const Vec3& world) const { return rotate(world, cos_, -sin_); }
+  Vec3 to_world(const Vec3& drum) const { return rotate(drum, cos_, sin_); }
+  /// Velocity of the drum surface at a world point: ω ẑ × r.
+  Vec3 wall_velocity(const Vec3& world) const { return {-omega_ * world.y, omega_ * world.x, 0.0}; }
+
+ private:
+  static Vec3 rotate(const Vec3& p, double c, double s) {
+    return {c * p.x - s * p.y, s * p.x + c * p.y, p.z};
+  }
+  void update_trig();
+
+  Mode mode_;
+  OmegaSchedule schedule_;
+  double t_ = 0.0;
+  double theta_ = 0.0;
+  double omega_ = 0.0;
+  double cos_ = 1.0;
+  double sin_ = 0.0;
+};
+
+}  // namespace sagmill::dem

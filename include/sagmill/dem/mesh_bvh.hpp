@@ -1,0 +1,60 @@
+#pragma once
+// Bounding-volume hierarchy over a triangle mesh (in the drum's own frame), built by
+// Bullet (btOptimizedBvh, quantized 16-bit node boxes) and queried with an axis-aligned
+// box or a sphere.
+//
+// Thread safety: query_aabb() and candidates() are const and safe to call from many
+// threads at once (e.g. inside an OpenMP loop). They walk Bullet's node array with a
+// private copy of Bullet's stackless traversal, because Bullet's own
+// btQuantizedBvh::reportAabbOverlappingNodex() — although const and free of per-tree
+// state — ends every walk with a store to the file-scope global `maxIterations`
+// (btQuantizedBvh.cpp, walkStacklessQuantizedTree and siblings:
+// `if (maxIterations < walkIterations) maxIterations = walkIterations;`), an unsynchronised
+// read-modify-write, i.e. a data race when two threads query. See docs/drum.md.
+// query_aabb_bullet() uses Bullet's own walk and is for single-threaded cross-checks only.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "sagmill/dem/triangle_mesh.hpp"
+#include "sagmill/dem/vec3.hpp"
+
+namespace sagmill::dem {
+
+class MeshBvh {
+ public:
+  /// Builds the tree. Meshes above Bullet's 2^21 − 1 triangles per quantized tree are split
+  /// into several trees. Throws InputError for an empty mesh.
+  explicit MeshBvh(const TriangleMesh& mesh);
+  ~MeshBvh();
+  MeshBvh(MeshBvh&&) noexcept;
+  MeshBvh& operator=(MeshBvh&&) noexcept;
+  MeshBvh(const MeshBvh&) = delete;
+  MeshBvh& operator=(const MeshBvh&) = delete;
+
+  std::size_t num_triangles() const;
+  /// Number of Bullet trees (1 unless the mesh exceeds 2^21 − 1 triangles).
+  std::size_t num_trees() const;
+
+  /// Replaces `out` with the ids of the triangles whose exact bounding box overlaps `box`
+  /// (closed intervals), ascending. Bullet's quantized tree gives a conservative superset;
+  /// it is filtered against the exact triangle boxes. Thread-safe.
+  void query_aabb(const Aabb& box, std::vector<std::uint32_t>& out) const;
+
+  /// The same set through Bullet's own btQuantizedBvh::reportAabbOverlappingNodex. NOT
+  /// thread-safe (see above); for tests that cross-check the private traversal.
+  void query_aabb_bullet(const Aabb& box, std::vector<std::uint32_t>& out) const;
+
+  /// Replaces `out` with the ids of the triangles within `radius + skin` of `centre`
+  /// (exact point–triangle distance), ascending: the candidates a sphere can touch while
+  /// its centre stays within `skin` of `centre`. Thread-safe.
+  void candidates(const Vec3& centre, double radius, double skin,
+                  std::vector<std::uint32_t>& out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sagmill::dem

@@ -1,0 +1,315 @@
+#include "sagmill/dem/mesh_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+
+namespace sagmill::dem {
+
+ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Ericson, Real-Time Collision Detection, §5.1.5 ClosestPtPointTriangle: test the Voronoi
+  // regions of the vertices, then of the edges, else the point projects inside the face.
+  const Vec3 ab = b - a;
+  const Vec3 ac = c - a;
+  const Vec3 ap = p - a;
+  const double d1 = dot(ab, ap);
+  const double d2 = dot(ac, ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return {a, TriangleRegion::vertex0};
+
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp);
+  const double d4 = dot(ac, bp);
+  if (d3 >= 0.0 && d4 <= d3) return {b, TriangleRegion::vertex1};
+
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+    const double v = d1 / (d1 - d3);
+    return {a + v * ab, TriangleRegion::edge0};
+  }
+
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp);
+  const double d6 = dot(ac, cp);
+  if (d6 >= 0.0 && d5 <= d6) return {c, TriangleRegion::vertex2};
+
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+    const double w = d2 / (d2 - d6);
+    return {a + w * ac, TriangleRegion::edge2};
+  }
+
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {b + w * (c - b), TriangleRegion::edge1};
+  }
+
+  const double denom = 1.0 / (va + vb + vc);
+  const double v = vb * denom;
+  const double w = vc * denom;
+  return {a + ab * v + ac * w, TriangleRegion::face};
+}
+
+namespace {
+constexpr std::uint64_t kNoPatch = ~0ull;
+}
+
+MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_rad) : mesh_(&mesh) {
+  const std::size_t nt = mesh.num_triangles();
+  const std::size_t ne = mesh.num_edges();
+  const std::size_t nv = mesh.num_vertices();
+  const Vec3 diag = mesh.bounds().extent();
+  tol_ = 1e-9 * std::max(norm(diag), 1e-3);
+  const double cos_tol = std::cos(coplanar_tolerance_rad);
+
+  // 1. Planar patches: flood fill through manifold edges from the lowest unassigned
+  //    triangle, comparing normals and plane offsets with the seed (no drift).
+  tri_patch_.assign(nt, kNoPatch);
+  plane_normal_.assign(nt, Vec3{});
+  plane_point_.assign(nt, Vec3{});
+  std::deque<std::uint32_t> queue;
+  for (std::size_t seed = 0; seed < nt; ++seed) {
+    if (tri_patch_[seed] != kNoPatch) continue;
+    ++num_patches_;
+    const Vec3 n0 = mesh.normal(seed);
+    const Vec3 p0 = mesh.vertex(mesh.triangle(seed)[0]);
+    tri_patch_[seed] = make_feature_id(FeatureKind::patch, seed);
+    plane_normal_[seed] = n0;
+    plane_point_[seed] = p0;
+    if (norm2(n0) == 0.0) continue;  // degenerate: a patch of its own
+    queue.assign(1, static_cast<std::uint32_t>(seed));
+    while (!queue.empty()) {
+      const std::uint32_t u = queue.front();
+      queue.pop_front();
+      for (std::uint32_t e : mesh.triangle_edges(u)) {
+        if (mesh.edge_triangle_count(e) != 2) continue;
+        for (std::uint32_t w : mesh.edge_triangles(e)) {
+          if (tri_patch_[w] != kNoPatch) continue;
+          if (dot(mesh.normal(w), n0) < cos_tol) continue;
+          bool in_plane = true;
+          for (std::uint32_t v : mesh.triangle(w)) {
+            in_plane = in_plane && std::abs(dot(mesh.vertex(v) - p0, n0)) <= tol_;
+          }
+          if (!in_plane) continue;
+          tri_patch_[w] = tri_patch_[seed];
+          plane_normal_[w] = n0;
+          plane_point_[w] = p0;
+          queue.push_back(w);
+        }
+      }
+    }
+  }
+
+  // 2. Edges: inside a patch, or on the crease line between two patches (one id per
+  //    patch pair), or on a boundary / non-manifold edge.
+  edge_feature_.assign(ne, 0);
+  crease_patches_.assign(ne, {kNoPatch, kNoPatch});
+  std::map<std::array<std::uint64_t, 2>, std::uint64_t> crease_of_pair;
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto tris = mesh.edge_triangles(e);
+    if (tris.size() == 2 && tri_patch_[tris[0]] == tri_patch_[tris[1]]) {
+      edge_feature_[e] = tri_patch_[tris[0]];
+      continue;
+    }
+    std::array<std::uint64_t, 2> key{tri_patch_[tris[0]],
+                                     tris.size() >= 2 ? tri_patch_[tris[1]] : kNoPatch};
+    if (key[0] > key[1]) std::swap(key[0], key[1]);
+    crease_patches_[e] = key;
+    std::uint64_t id = make_feature_id(FeatureKind::crease, e);
+    if (tris.size() <= 2) {
+      auto [it, inserted] = crease_of_pair.emplace(key, id);
+      if (inserted) ++num_creases_;
+      id = it->second;
+    } else {
+      ++num_creases_;  // non-manifold edge: a feature of its own
+    }
+    edge_feature_[e] = id;
+  }
+
+  // 3. Vertices: inside one patch, on one straight crease, or a corner.
+  vertex_feature_.assign(nv, 0);
+  corner_slot_.assign(nv, 0);
+  corner_offset_.assign(1, 0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    std::vector<std::uint64_t> patches;
+    std::vector<std::uint64_t> creases;
+    for (std::uint32_t t : mesh.vertex_triangles(v)) {
+      patches.push_back(tri_patch_[t]);
+      const auto& tri = mesh.triangle(t);
+      for (int k = 0; k < 3; ++k) {
+        const auto& edge = mesh.edges()[mesh.triangle_edges(t)[k]];
+        if (edge.v0 != v && edge.v1 != v) continue;
+        const std::uint64_t f = edge_feature_[mesh.triangle_edges(t)[k]];
+        if (feature_kind(f) == FeatureKind::crease) creases.push_back(f);
+      }
+      (void)tri;
+    }
+    std::sort(patches.begin(), patches.end());
+    patches.erase(std::unique(patches.begin(), patches.end()), patches.end());
+    std::sort(creases.begin(), creases.end());
+    creases.erase(std::unique(creases.begin(), creases.end()), creases.end());
+    if (patches.empty()) continue;  // unused vertex
+    if (creases.empty() && patches.size() == 1) {
+      vertex_feature_[v] = patches[0];
+    } else if (creases.size() == 1 && patches.size() <= 2) {
+      vertex_feature_[v] = creases[0];
+    } else {
+      vertex_feature_[v] = make_feature_id(FeatureKind::corner, v);
+      corner_slot_[v] = static_cast<std::uint32_t>(corner_offset_.size() - 1);
+      corner_nb_.insert(corner_nb_.end(), patches.begin(), patches.end());
+      corner_nb_.insert(corner_nb_.end(), creases.begin(), creases.end());
+      corner_offset_.push_back(corner_nb_.size());
+      ++num_corners_;
+    }
+  }
+}
+
+Vec3 MeshFeatures::edge_direction(std::size_t e) const {
+  const auto& edge = mesh_->edges()[e];
+  const Vec3 d = mesh_->vertex(edge.v1) - mesh_->vertex(edge.v0);
+  const double l = norm(d);
+  return l > 0.0 ? d / l : Vec3{};
+}
+
+std::vector<std::uint64_t> MeshFeatures::corner_neighbours(std::size_t v) const {
+  if (feature_kind(vertex_feature_[v]) != FeatureKind::corner) return {};
+  const std::size_t s = corner_slot_[v];
+  return {corner_nb_.begin() + static_cast<std::ptrdiff_t>(corner_offset_[s]),
+          corner_nb_.begin() + static_cast<std::ptrdiff_t>(corner_offset_[s + 1])};
+}
+
+namespace {
+
+struct Candidate {
+  std::uint64_t feature;
+  double distance;  // signed plane distance for patches, |c − q| otherwise
+  Vec3 point;
+  Vec3 normal;
+  std::uint32_t triangle;
+  bool dropped;
+};
+
+}  // namespace
+
+void sphere_mesh_contacts(const MeshFeatures& features, const std::uint32_t* candidates,
+                          std::size_t n_candidates, const Vec3& centre, double radius,
+                          std::vector<WallContact>& out) {
+  thread_local std::vector<Candidate> found;
+  found.clear();
+  const TriangleMesh& mesh = features.mesh();
+  const double tol = features.length_tolerance();
+
+  for (std::size_t i = 0; i < n_candidates; ++i) {
+    const std::uint32_t t = candidates[i];
+    const auto& tri = mesh.triangle(t);
+    const Vec3& a = mesh.vertex(tri[0]);
+    const Vec3& b = mesh.vertex(tri[1]);
+    const Vec3& c = mesh.vertex(tri[2]);
+    // Cheap rejection on the triangle's plane before the full closest point.
+    const Vec3& nt = mesh.normal(t);
+    const double s_tri = dot(centre - a, nt);
+    if (s_tri >= radius || s_tri <= -radius) continue;
+
+    const ClosestPoint cp = closest_point_on_triangle(centre, a, b, c);
+    std::uint64_t feature = 0;
+    switch (cp.region) {
+      case TriangleRegion::face:
+        feature = features.patch_of(t);
+        break;
+      case TriangleRegion::edge0:
+        feature = features.edge_feature(mesh.triangle_edges(t)[0]);
+        break;
+      case TriangleRegion::edge1:
+        feature = features.edge_feature(mesh.triangle_edges(t)[1]);
+        break;
+      case TriangleRegion::edge2:
+        feature = features.edge_feature(mesh.triangle_edges(t)[2]);
+        break;
+      case TriangleRegion::vertex0:
+        feature = features.vertex_feature(tri[0]);
+        break;
+      case TriangleRegion::vertex1:
+        feature = features.vertex_feature(tri[1]);
+        break;
+      case TriangleRegion::vertex2:
+        feature = features.vertex_feature(tri[2]);
+        break;
+    }
+    const Vec3 d = centre - cp.point;
+    Candidate cand{feature, 0.0, {}, {}, t, false};
+    if (feature_kind(feature) == FeatureKind::patch) {
+      // Rule a: the analytic plane contact of the patch, if the foot lies in the patch.
+      const Vec3& n = features.patch_normal(t);
+      const double s = dot(centre - features.patch_point(t), n);
+      if (s >= radius || s <= -radius) continue;
+      if (cp.region != TriangleRegion::face && norm(d - dot(d, n) * n) > tol) continue;
+      cand.distance = s;
+      cand.point = centre - s * n;
+      cand.normal = n;
+    } else {
+      const double dist = norm(d);
+      if (dist >= radius) continue;
+      if (dot(d, nt) < 0.0) continue;  // behind the triangle: the wall's far side
+      const bool at_vertex = cp.region == TriangleRegion::vertex0 ||
+                             cp.region == TriangleRegion::vertex1 ||
+                             cp.region == TriangleRegion::vertex2;
+      if (feature_kind(feature) == FeatureKind::crease && at_vertex) {
+        // A vertex in the middle of a straight crease: only the foot on the line counts.
+        const Vec3 dir = features.edge_direction(feature_index(feature));
+        if (std::abs(dot(d, dir)) > tol) continue;
+      }
+      cand.distance = dist;
+      cand.point = cp.point;
+      cand.normal = dist > 0.0 ? d / dist : nt;
+    }
+    // Rule b: one contact per feature, its closest member (ties: lowest triangle).
+    bool merged = false;
+    for (Candidate& f : found) {
+      if (f.feature != cand.feature) continue;
+      if (cand.distance < f.distance ||
+          (cand.distance == f.distance && cand.triangle < f.triangle)) {
+        f = cand;
+      }
+      merged = true;
+      break;
+    }
+    if (!merged) found.push_back(cand);
+  }
+
+  // Rule c: a crease or corner contact is no local minimum when a neighbouring patch (or,
+  // for a corner, crease) already touches the sphere.
+  auto present = [&](std::uint64_t f) {
+    for (const Candidate& x : found) {
+      if (x.feature == f) return true;
+    }
+    return false;
+  };
+  for (Candidate& x : found) {
+    const FeatureKind kind = feature_kind(x.feature);
+    if (kind == FeatureKind::crease) {
+      const std::size_t e = feature_index(x.feature);
+      x.dropped = present(features.crease_patch(e, 0)) || present(features.crease_patch(e, 1));
+    } else if (kind == FeatureKind::corner) {
+      for (std::uint64_t nb : features.corner_neighbours(feature_index(x.feature))) {
+        if (present(nb)) {
+          x.dropped = true;
+          break;
+        }
+      }
+    }
+  }
+  std::sort(found.begin(), found.end(),
+            [](const Candidate& x, const Candidate& y) { return x.feature < y.feature; });
+  for (const Candidate& x : found) {
+    if (x.dropped) continue;
+    WallContact wc;
+    wc.point = x.point;
+    wc.normal = x.normal;
+    wc.overlap = radius - x.distance;
+    wc.feature = x.feature;
+    out.push_back(wc);
+  }
+}
+
+}  // namespace sagmill::dem
