@@ -117,12 +117,17 @@ MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_r
     if (key[0] > key[1]) std::swap(key[0], key[1]);
     crease_patches_[e] = key;
     std::uint64_t id = make_feature_id(FeatureKind::crease, e);
-    if (tris.size() <= 2) {
+    // Two planar patches meet on one straight line: all their shared edges are one crease.
+    // A boundary edge, a non-manifold edge, or an edge between (anti)parallel patches (a
+    // folded fin) is a crease of its own.
+    const bool line =
+        tris.size() == 2 && std::abs(dot(plane_normal_[tris[0]], plane_normal_[tris[1]])) < cos_tol;
+    if (line) {
       auto [it, inserted] = crease_of_pair.emplace(key, id);
       if (inserted) ++num_creases_;
       id = it->second;
     } else {
-      ++num_creases_;  // non-manifold edge: a feature of its own
+      ++num_creases_;
     }
     edge_feature_[e] = id;
   }

@@ -18,7 +18,7 @@ namespace sagmill::dem {
 /// point. θ(t) = ∫₀ᵗ ω dt is integrated exactly (trapezoids between the points).
 class OmegaSchedule {
  public:
-  OmegaSchedule() : OmegaSchedule(constant(0.0)) {}
+  OmegaSchedule() : t_{0.0}, w_{0.0}, theta_{0.0} {}  // ω = 0
   static OmegaSchedule constant(double omega_rad_s);
   /// ω0 until t0, linear to ω1 at t1, ω1 after.
   static OmegaSchedule ramp(double omega0_rad_s, double omega1_rad_s, double t0_s, double t1_s);
