@@ -55,7 +55,9 @@ namespace {
 constexpr std::uint64_t kNoPatch = ~0ull;
 }
 
-MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_rad) : mesh_(&mesh) {
+MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_rad,
+                           double smooth_angle_rad)
+    : mesh_(&mesh), smooth_angle_(std::max(smooth_angle_rad, 0.0)) {
   const std::size_t nt = mesh.num_triangles();
   const std::size_t ne = mesh.num_edges();
   const std::size_t nv = mesh.num_vertices();
@@ -168,6 +170,60 @@ MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_r
       ++num_corners_;
     }
   }
+
+  // 4. Smooth groups: union of patches across creases flatter than smooth_angle_ (union-find
+  //    on the patches' seed triangles, the lowest seed as the root).
+  std::vector<std::uint32_t> parent(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    parent[t] = static_cast<std::uint32_t>(t);
+  auto find = [&](std::uint32_t a) {
+    while (parent[a] != a)
+      a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  const double cos_smooth = std::cos(smooth_angle_);
+  for (std::size_t e = 0; e < ne && smooth_angle_ > 0.0; ++e) {
+    if (feature_kind(edge_feature_[e]) != FeatureKind::crease) continue;
+    const auto tris = mesh.edge_triangles(e);
+    if (tris.size() != 2) continue;
+    if (dot(plane_normal_[tris[0]], plane_normal_[tris[1]]) <= cos_smooth) continue;
+    const std::uint32_t a = find(static_cast<std::uint32_t>(feature_index(tri_patch_[tris[0]])));
+    const std::uint32_t b = find(static_cast<std::uint32_t>(feature_index(tri_patch_[tris[1]])));
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  tri_group_.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const std::uint32_t root = find(static_cast<std::uint32_t>(feature_index(tri_patch_[t])));
+    tri_group_[t] = make_feature_id(FeatureKind::patch, root);
+    if (root == t) ++num_groups_;
+  }
+  // A crease is inside a group when both its triangles are (boundary and non-manifold edges
+  // stay sharp); a corner when all its triangles and creases are.
+  edge_group_.assign(ne, kNoPatch);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto tris = mesh.edge_triangles(e);
+    if (tris.size() == 2 && tri_group_[tris[0]] == tri_group_[tris[1]]) {
+      edge_group_[e] = tri_group_[tris[0]];
+    }
+  }
+  vertex_group_.assign(nv, kNoPatch);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const auto tris = mesh.vertex_triangles(v);
+    if (tris.empty()) continue;
+    std::uint64_t g = tri_group_[tris[0]];
+    for (std::uint32_t t : tris)
+      g = tri_group_[t] == g ? g : kNoPatch;
+    const std::uint64_t f = vertex_feature_[v];
+    if (feature_kind(f) == FeatureKind::crease) g = edge_group_[feature_index(f)];
+    if (feature_kind(f) == FeatureKind::corner) {
+      for (std::uint64_t nb : corner_neighbours(v)) {
+        if (feature_kind(nb) == FeatureKind::crease && edge_group_[feature_index(nb)] != g) {
+          g = kNoPatch;
+        }
+      }
+    }
+    vertex_group_[v] = g;
+  }
 }
 
 Vec3 MeshFeatures::edge_direction(std::size_t e) const {
@@ -175,6 +231,18 @@ Vec3 MeshFeatures::edge_direction(std::size_t e) const {
   const Vec3 d = mesh_->vertex(edge.v1) - mesh_->vertex(edge.v0);
   const double l = norm(d);
   return l > 0.0 ? d / l : Vec3{};
+}
+
+std::uint64_t MeshFeatures::group_of_feature(std::uint64_t feature) const {
+  const std::uint64_t i = feature_index(feature);
+  switch (feature_kind(feature)) {
+    case FeatureKind::patch:
+      return tri_group_[i];
+    case FeatureKind::crease:
+      return edge_group_[i];
+    default:
+      return vertex_group_[i];
+  }
 }
 
 std::vector<std::uint64_t> MeshFeatures::corner_neighbours(std::size_t v) const {
@@ -304,17 +372,64 @@ void sphere_mesh_contacts(const MeshFeatures& features, const std::uint32_t* can
       }
     }
   }
+  // Rule d: the contacts left on one smooth group are one contact (the facets stand for one
+  // curved surface): the largest overlap, the overlap-weighted mean normal, the group's id.
+  struct Merged {
+    std::uint64_t group;
+    std::uint64_t feature;
+    Vec3 first_normal;
+    Vec3 sum;
+    double overlap;
+    Vec3 point;
+    Vec3 normal;
+    int members;
+  };
+  thread_local std::vector<Merged> merged;
+  merged.clear();
+  const double cos_merge = std::cos(std::min(3.0 * features.smooth_angle(), 1.5));
   std::sort(found.begin(), found.end(),
             [](const Candidate& x, const Candidate& y) { return x.feature < y.feature; });
   for (const Candidate& x : found) {
     if (x.dropped) continue;
+    const double overlap = radius - x.distance;
+    const std::uint64_t g = features.group_of_feature(x.feature);
+    Merged* into = nullptr;
+    bool group_taken = false;
+    if (g != kNoPatch) {
+      for (Merged& m : merged) {
+        if (m.group != g) continue;
+        group_taken = true;
+        if (dot(m.first_normal, x.normal) > cos_merge) {
+          into = &m;
+          break;
+        }
+      }
+    }
+    if (into) {
+      into->sum += overlap * x.normal;
+      into->members += 1;
+      if (overlap > into->overlap) into->overlap = overlap;
+      continue;
+    }
+    const std::uint64_t id = g != kNoPatch && !group_taken ? g : x.feature;
+    merged.push_back({g, id, x.normal, overlap * x.normal, overlap, x.point, x.normal, 1});
+  }
+  const std::size_t first = out.size();
+  for (const Merged& m : merged) {
     WallContact wc;
-    wc.point = x.point;
-    wc.normal = x.normal;
-    wc.overlap = radius - x.distance;
-    wc.feature = x.feature;
+    wc.overlap = m.overlap;
+    wc.feature = m.feature;
+    if (m.members == 1) {
+      wc.point = m.point;
+      wc.normal = m.normal;
+    } else {
+      wc.normal = m.sum / norm(m.sum);
+      wc.point = centre - (radius - m.overlap) * wc.normal;
+    }
     out.push_back(wc);
   }
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+            [](const WallContact& a, const WallContact& b) { return a.feature < b.feature; });
 }
 
 }  // namespace sagmill::dem

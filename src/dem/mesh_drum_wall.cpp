@@ -14,7 +14,8 @@ MeshDrumWall::MeshDrumWall(TriangleMesh mesh, RotatingFrame motion, int material
       material_(material),
       options_(options) {
   if (mesh_->empty()) throw InputError("drum wall: the mesh has no triangles");
-  features_ = std::make_unique<MeshFeatures>(*mesh_, options_.coplanar_tolerance_rad);
+  features_ = std::make_unique<MeshFeatures>(*mesh_, options_.coplanar_tolerance_rad,
+                                             options_.smooth_angle_rad);
   bvh_ = std::make_unique<MeshBvh>(*mesh_);
   offset_.assign(1, 0);
 }

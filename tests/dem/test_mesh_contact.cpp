@@ -8,6 +8,7 @@
 #include <random>
 
 #include "mesh_test_util.hpp"
+#include "sagmill/dem/drum_mesh.hpp"
 #include "sagmill/dem/mesh_contact.hpp"
 
 namespace sagmill::dem {
@@ -246,6 +247,61 @@ TEST(SphereMeshContact, DuplicateCandidatesDoNotDuplicateContacts) {
   sphere_mesh_contacts(f, ids.data(), ids.size(), {0.0, 0.0, 0.09}, 0.1, out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_NEAR(out[0].overlap, 0.01, 1e-15);
+}
+
+}  // namespace
+}  // namespace sagmill::dem
+
+namespace sagmill::dem {
+namespace {
+
+TEST(SphereMeshContact, RollingAlongAFacetedShellIsOneSmoothContact) {
+  // A plain Φ6 m shell of 240 facets (1.5° creases): a sphere running round at constant
+  // distance from the axis has one contact with one feature id, its overlap within the
+  // polygon's sagitta of the cylinder's, its normal within half a facet angle of radial,
+  // and no jumps at the creases.
+  DrumParameters p;
+  p.lifters.count = 0;
+  p.axial_segments = 4;
+  const TriangleMesh shell = generate_drum_mesh(p);
+  const MeshFeatures smooth(shell);
+  const MeshFeatures sharp(shell, 1e-6, 0.0);  // no smoothing, for comparison
+  const double R = 3.0, r = 0.0375, delta = 5e-5;
+  const double seg = 2 * 3.14159265358979323846 / p.shell_segments;
+  const double sagitta = R * (1 - std::cos(seg / 2));
+  const double rho = R - r + delta;
+  std::uint64_t feature = ~0ull;
+  double last_overlap = -1.0;
+  int doubles_without_smoothing = 0;
+  const int steps = 4000;
+  for (int k = 0; k <= steps; ++k) {
+    const double a = 0.3 + 6 * seg * k / steps;  // across six facets and six creases
+    const Vec3 c{rho * std::cos(a), rho * std::sin(a), 2.0};
+    const auto got = contacts(smooth, c, r);
+    ASSERT_EQ(got.size(), 1u) << "k=" << k;
+    if (feature == ~0ull) feature = got[0].feature;
+    EXPECT_EQ(got[0].feature, feature);
+    EXPECT_GE(got[0].overlap, delta - 1e-12);
+    EXPECT_LE(got[0].overlap, delta + sagitta + 1e-12);
+    const Vec3 radial{-std::cos(a), -std::sin(a), 0.0};
+    EXPECT_LE(std::acos(std::min(1.0, dot(got[0].normal, radial))), seg / 2 + 1e-9);
+    if (last_overlap >= 0) {
+      EXPECT_LE(std::abs(got[0].overlap - last_overlap), 2e-6) << "jump at k=" << k;
+    }
+    last_overlap = got[0].overlap;  // slope ≤ sin(seg/2) × 0.12 mm per step
+    doubles_without_smoothing += contacts(sharp, c, r).size() == 2 ? 1 : 0;
+  }
+  // Without smoothing a sphere at a crease touches both facets (two contacts, twice the
+  // force there): the double-force artefact the smooth groups remove.
+  EXPECT_GT(doubles_without_smoothing, 0);
+  RecordProperty("double_contacts_without_smoothing", doubles_without_smoothing);
+}
+
+TEST(MeshFeatures, DrumShellArcsAreSmoothGroupsLiftersAndEndsAreSharp) {
+  const TriangleMesh m = generate_drum_mesh(DrumParameters{});
+  const MeshFeatures f(m);
+  // 24 shell arcs + 24 × (top + 2 sides) + 2 end walls.
+  EXPECT_EQ(f.num_groups(), 24u + 72u + 2u);
 }
 
 }  // namespace

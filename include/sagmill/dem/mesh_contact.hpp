@@ -8,23 +8,29 @@
 //    vertex touching three or more patches is a corner. A vertex inside a patch belongs to
 //    the patch, a vertex on a straight crease to the crease; an edge inside a patch to the
 //    patch.
-// 3. sphere_mesh_contacts(): for a sphere and candidate triangles, per candidate the closest
+// 3. Smooth groups: patches joined by creases flatter than `smooth_angle_rad` (default 10°:
+//    the 1.5° creases between the facets of a polygonal shell, not the ≥ 60° lifter edges) form
+//    one smooth surface, which stands for the curved surface the facets approximate.
+// 4. sphere_mesh_contacts(): for a sphere and candidate triangles, per candidate the closest
 //    point and its feature; then (rule, see docs/drum.md "Counting each contact once"):
 //      a. a point reached through a flat edge/vertex of a patch counts only if it is the
 //         foot of the perpendicular on the patch plane (else a coplanar neighbour holds the
 //         true minimum); a patch contact is the analytic plane contact of the patch;
 //      b. contacts are grouped by feature; each group keeps its closest member;
 //      c. a crease contact is dropped when one of its two patches has a contact; a corner
-//         contact is dropped when an incident patch or crease has one.
-//    Concave creases (lifter foot on the shell) keep both face contacts: both are real.
+//         contact is dropped when an incident patch or crease has one;
+//      d. the contacts left on one smooth group merge into one: overlap = the largest,
+//         normal = overlap-weighted mean (continuous as a sphere rolls over a facet crease).
+//    Sharp concave creases (lifter foot on the shell) keep both face contacts: both are real.
 //
 // Feature ids (WallContact::feature): kind in the top two bits, index below:
-//    patch   → index of the patch's lowest triangle (so face f → f when f has no coplanar
-//              neighbour), kind 0;
-//    crease  → (1 << 62) | lowest edge id of the crease;
-//    corner  → (2 << 62) | vertex id.
+//    smooth group / patch → index of its lowest triangle (so face f → f when f has no
+//              coplanar or smooth neighbour), kind 0;
+//    crease  → (1 << 62) | lowest edge id of the crease (sharp creases only);
+//    corner  → (2 << 62) | vertex id (sharp corners only).
 // They are stable for a given mesh, so the engine can key tangential history on them; a
-// sphere sliding across a flat region made of many triangles keeps one feature id.
+// sphere sliding across a flat region made of many triangles, or rolling along a faceted
+// shell, keeps one feature id.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -62,11 +68,21 @@ class MeshFeatures {
  public:
   /// `coplanar_tolerance_rad`: two edge-neighbours are coplanar when their normals differ by
   /// less than this angle (measured against the patch's first triangle, so no drift).
-  explicit MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_rad = 1e-6);
+  /// `smooth_angle_rad`: patches whose normals differ by less than this across a crease
+  /// belong to one smooth group (0: none). The mesh must outlive the features.
+  explicit MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_rad = 1e-6,
+                        double smooth_angle_rad = 10.0 * 3.14159265358979323846 / 180.0);
 
   const TriangleMesh& mesh() const { return *mesh_; }
   /// Feature id of the patch that holds triangle t.
   std::uint64_t patch_of(std::size_t t) const { return tri_patch_[t]; }
+  /// Feature id of the smooth group that holds triangle t (its patch when not smoothed).
+  std::uint64_t group_of(std::size_t t) const { return tri_group_[t]; }
+  std::size_t num_groups() const { return num_groups_; }
+  /// Smooth group of a feature id (patch, crease or corner), or ~0 when it is a sharp
+  /// crease or corner between groups.
+  std::uint64_t group_of_feature(std::uint64_t feature) const;
+  double smooth_angle() const { return smooth_angle_; }
   std::uint64_t edge_feature(std::size_t e) const { return edge_feature_[e]; }
   std::uint64_t vertex_feature(std::size_t v) const { return vertex_feature_[v]; }
   std::size_t num_patches() const { return num_patches_; }
@@ -87,6 +103,9 @@ class MeshFeatures {
  private:
   const TriangleMesh* mesh_;
   std::vector<std::uint64_t> tri_patch_;
+  std::vector<std::uint64_t> tri_group_;
+  std::vector<std::uint64_t> edge_group_;    // crease edges inside one group, else ~0
+  std::vector<std::uint64_t> vertex_group_;  // corners inside one group, else ~0
   std::vector<Vec3> plane_normal_;
   std::vector<Vec3> plane_point_;
   std::vector<std::uint64_t> edge_feature_;
@@ -98,6 +117,8 @@ class MeshFeatures {
   std::size_t num_patches_ = 0;
   std::size_t num_creases_ = 0;
   std::size_t num_corners_ = 0;
+  std::size_t num_groups_ = 0;
+  double smooth_angle_ = 0.0;
   double tol_ = 0.0;
 };
 

@@ -39,6 +39,8 @@ struct MeshDrumWallOptions {
   double rotation_allowance_m = -1.0;
   /// Coplanarity tolerance for merging triangles into flat patches (rad).
   double coplanar_tolerance_rad = 1e-6;
+  /// Facet creases flatter than this are one smooth surface (rad); see mesh_contact.hpp.
+  double smooth_angle_rad = 10.0 * 3.14159265358979323846 / 180.0;
 };
 
 class MeshDrumWall : public Wall {
