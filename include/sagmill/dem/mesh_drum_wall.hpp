@@ -3,7 +3,8 @@
 //
 // The mesh, its BVH and its features live in the drum's own frame and never change; the
 // drum turns by θ(t) (RotatingFrame). Per step: set_time(t) updates θ and ω.
-// At a neighbour-list rebuild the wall caches, per sphere i, the triangles within
+// At a neighbour-list rebuild (using the pose of the last set_time) the wall caches, per
+// sphere i, the triangles within
 //     radius_i + skin + rotation_allowance
 // of the sphere's centre in the drum frame, c0_i. find_contacts(i, c, r) maps c to the drum
 // frame (c_d) and uses the cache while
