@@ -11,7 +11,8 @@ namespace sagmill::dem {
 namespace {
 
 // Bullet's quantized leaf stores the triangle index in 31 − MAX_NUM_PARTS_IN_BITS bits.
-constexpr std::size_t kMaxTrianglesPerTree = (std::size_t{1} << (31 - MAX_NUM_PARTS_IN_BITS)) - 1;
+static_assert(MeshBvh::kMaxTrianglesPerTree == (std::size_t{1} << (31 - MAX_NUM_PARTS_IN_BITS)) - 1,
+              "Bullet's quantized BVH changed its triangle-index width");
 
 /// Bullet's btOptimizedBvh with a re-entrant query: the same stackless walk as
 /// btQuantizedBvh::walkStacklessQuantizedTree, minus its store to the global
@@ -82,7 +83,10 @@ struct MeshBvh::Impl {
   }
 };
 
-MeshBvh::MeshBvh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+MeshBvh::MeshBvh(const TriangleMesh& mesh, std::size_t max_triangles_per_tree)
+    : impl_(std::make_unique<Impl>()) {
+  const std::size_t per_tree =
+      std::max<std::size_t>(1, std::min(max_triangles_per_tree, kMaxTrianglesPerTree));
   if (mesh.empty()) throw InputError("MeshBvh: the mesh has no triangles");
   Impl& m = *impl_;
   m.vertices = mesh.vertices();
@@ -101,8 +105,8 @@ MeshBvh::MeshBvh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
     m.boxes.push_back(mesh.triangle_bounds(t));
   }
   const Aabb& b = mesh.bounds();
-  for (std::size_t first = 0; first < mesh.num_triangles(); first += kMaxTrianglesPerTree) {
-    const std::size_t count = std::min(kMaxTrianglesPerTree, mesh.num_triangles() - first);
+  for (std::size_t first = 0; first < mesh.num_triangles(); first += per_tree) {
+    const std::size_t count = std::min(per_tree, mesh.num_triangles() - first);
     Impl::Tree tree;
     tree.first = static_cast<std::uint32_t>(first);
     tree.arrays = std::make_unique<btTriangleIndexVertexArray>(

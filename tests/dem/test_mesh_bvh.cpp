@@ -104,6 +104,28 @@ TEST(MeshBvh, ConcurrentOpenMpQueriesEqualSerialQueries) {
   }
 }
 
+TEST(MeshBvh, MeshesSplitIntoSeveralBulletTreesGiveTheSameAnswers) {
+  // Bullet's 2^21 − 1 triangles per tree, exercised with a small limit: 8160 triangles in 82
+  // trees of at most 100 must give exactly what one tree gives.
+  const TriangleMesh m = generate_drum_mesh(DrumParameters{});
+  const MeshBvh one(m), many(m, 100);
+  EXPECT_EQ(one.num_trees(), 1u);
+  EXPECT_EQ(many.num_trees(), (m.num_triangles() + 99) / 100);
+  std::mt19937 rng(8);
+  std::vector<std::uint32_t> a, b, c;
+  for (int k = 0; k < 300; ++k) {
+    const Vec3 p = random_point_in_drum(rng, 3.0, 4.0);
+    one.candidates(p, 0.05, 0.05, a);
+    many.candidates(p, 0.05, 0.05, b);
+    ASSERT_EQ(a, b);
+    Aabb box;
+    box.min = p - Vec3{0.3, 0.2, 0.4};
+    box.max = p + Vec3{0.3, 0.2, 0.4};
+    many.query_aabb_bullet(box, c);
+    ASSERT_EQ(c, brute_aabb(m, box));
+  }
+}
+
 TEST(MeshBvh, TinyMeshAndSingleTriangle) {
   const TriangleMesh one({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}});
   const MeshBvh bvh(one);

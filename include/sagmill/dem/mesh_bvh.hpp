@@ -24,9 +24,13 @@ namespace sagmill::dem {
 
 class MeshBvh {
  public:
-  /// Builds the tree. Meshes above Bullet's 2^21 − 1 triangles per quantized tree are split
-  /// into several trees. Throws InputError for an empty mesh.
-  explicit MeshBvh(const TriangleMesh& mesh);
+  /// Bullet's limit: a quantized leaf stores the triangle index in 21 bits.
+  static constexpr std::size_t kMaxTrianglesPerTree = (std::size_t{1} << 21) - 1;
+
+  /// Builds the tree. Meshes above `max_triangles_per_tree` (at most Bullet's 2^21 − 1) are
+  /// split into several trees. Throws InputError for an empty mesh.
+  explicit MeshBvh(const TriangleMesh& mesh,
+                   std::size_t max_triangles_per_tree = kMaxTrianglesPerTree);
   ~MeshBvh();
   MeshBvh(MeshBvh&&) noexcept;
   MeshBvh& operator=(MeshBvh&&) noexcept;
