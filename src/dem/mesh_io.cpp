@@ -227,6 +227,19 @@ std::string mesh_file_content(const TriangleMesh& mesh, MeshFileFormat format,
     s += "endsolid " + name + "\n";
     return s;
   }
+  if (format == MeshFileFormat::vtk) {
+    s += "# vtk DataFile Version 3.0\n" + (note.empty() ? std::string("sagmill mesh") : note) +
+         "\nASCII\nDATASET POLYDATA\nPOINTS " + std::to_string(mesh.num_vertices()) + " double\n";
+    for (const Vec3& p : mesh.vertices())
+      s += f(p.x) + ' ' + f(p.y) + ' ' + f(p.z) + '\n';
+    s += "POLYGONS " + std::to_string(mesh.num_triangles()) + ' ' +
+         std::to_string(4 * mesh.num_triangles()) + '\n';
+    for (const auto& t : mesh.triangles()) {
+      s += "3 " + std::to_string(t[0]) + ' ' + std::to_string(t[1]) + ' ' + std::to_string(t[2]) +
+           '\n';
+    }
+    return s;
+  }
   if (!note.empty()) s += (note[0] == '#' ? "" : "# ") + note + '\n';
   for (const Vec3& p : mesh.vertices())
     s += "v " + f(p.x) + ' ' + f(p.y) + ' ' + f(p.z) + '\n';
@@ -235,6 +248,15 @@ std::string mesh_file_content(const TriangleMesh& mesh, MeshFileFormat format,
          std::to_string(t[2] + 1) + '\n';
   }
   return s;
+}
+
+TriangleMesh rotated_about_z(const TriangleMesh& mesh, double theta) {
+  const double c = std::cos(theta), sn = std::sin(theta);
+  std::vector<Vec3> v;
+  v.reserve(mesh.num_vertices());
+  for (const Vec3& p : mesh.vertices())
+    v.push_back({c * p.x - sn * p.y, sn * p.x + c * p.y, p.z});
+  return TriangleMesh(std::move(v), mesh.triangles());
 }
 
 void write_mesh(const fs::path& path, const TriangleMesh& mesh, MeshFileFormat format,

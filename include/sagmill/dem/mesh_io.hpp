@@ -45,12 +45,19 @@ TriangleMesh import_mesh(const std::filesystem::path& file, const MeshImportOpti
 /// The placement of import_mesh without validation (vertices mapped, welded by position).
 TriangleMesh place_mesh(const TriangleMesh& raw, const MeshImportOptions& options);
 
-enum class MeshFileFormat { stl_binary, stl_ascii, obj };
+/// stl_binary, stl_ascii and obj are read back by import_mesh; vtk is the legacy ASCII
+/// POLYDATA format for ParaView (written only).
+enum class MeshFileFormat { stl_binary, stl_ascii, obj, vtk };
 
 /// The mesh as file content. `comment` (e.g. io::provenance_comment) goes into the binary
-/// STL header (first 80 bytes), the ASCII STL solid name line, or an OBJ '#' line.
+/// STL header (first 80 bytes), the ASCII STL solid name line, an OBJ '#' line or the VTK
+/// title line.
 std::string mesh_file_content(const TriangleMesh& mesh, MeshFileFormat format,
                               std::string_view comment = "");
+/// A copy of the mesh turned by θ about the z axis (e.g. the drum frame → world at time t,
+/// for output).
+TriangleMesh rotated_about_z(const TriangleMesh& mesh, double theta);
+
 /// Writes atomically (io::write_file_atomically).
 void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh, MeshFileFormat format,
                 std::string_view comment = "");
