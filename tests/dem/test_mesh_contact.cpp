@@ -306,3 +306,64 @@ TEST(MeshFeatures, DrumShellArcsAreSmoothGroupsLiftersAndEndsAreSharp) {
 
 }  // namespace
 }  // namespace sagmill::dem
+
+namespace sagmill::dem {
+namespace {
+
+TEST(SphereMeshContact, InTheDrumTheDeepestPointIsAlwaysReportedAndNoFeatureTwice) {
+  // Random spheres around the lifters, the shell and the end walls of the default drum:
+  // the deepest contact equals r minus the exact distance to the mesh (no contact missed),
+  // no contact is deeper, features are distinct and normals point to the centre.
+  const TriangleMesh m = generate_drum_mesh(DrumParameters{});
+  const MeshFeatures f(m);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double r = 0.0375;
+  int touching = 0, multiple = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const double a = 2 * 3.14159265358979323846 * u(rng);
+    const double rho = 2.80 + 0.21 * u(rng);
+    const double z = k % 3 == 0 ? 0.05 * u(rng) : 4.0 * u(rng);
+    const Vec3 c{rho * std::cos(a), rho * std::sin(a), z};
+    double dmin = 1e300;
+    for (std::size_t t = 0; t < m.num_triangles(); ++t) {
+      const auto q = m.corners(t);
+      dmin = std::min(dmin, norm(c - closest_point_on_triangle(c, q[0], q[1], q[2]).point));
+    }
+    // Only spheres whose centre is inside the drum interior (not in a lifter or the wall).
+    bool inside = z > 0.0 && z < 4.0 && rho < 3.0 * std::cos(3.14159265358979323846 / 240);
+    for (int j = 0; j < 24 && inside; ++j) {
+      const double phi = 2 * 3.14159265358979323846 * j / 24;
+      const double along = rho * std::cos(a - phi), across = rho * std::sin(a - phi);
+      if (along > 2.85 && std::abs(across) < 0.075 + (along - 2.85) * std::tan(0.349066)) {
+        inside = false;
+      }
+    }
+    if (!inside) continue;
+    const auto cs = contacts(f, c, r);
+    if (dmin >= r) {
+      EXPECT_TRUE(cs.empty()) << k;
+      continue;
+    }
+    ++touching;
+    multiple += cs.size() > 1 ? 1 : 0;
+    ASSERT_FALSE(cs.empty()) << "missed contact at k=" << k;
+    double deepest = 0.0;
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      deepest = std::max(deepest, cs[i].overlap);
+      EXPECT_LE(cs[i].overlap, r - dmin + 1e-12);
+      EXPECT_NEAR(norm(cs[i].normal), 1.0, 1e-12);
+      EXPECT_GT(dot(c - cs[i].point, cs[i].normal), 0.0);
+      for (std::size_t j = 0; j < i; ++j)
+        EXPECT_NE(cs[i].feature, cs[j].feature);
+    }
+    EXPECT_NEAR(deepest, r - dmin, 1e-12) << k;
+  }
+  EXPECT_GT(touching, 300);
+  EXPECT_GT(multiple, 5);  // lifter feet and end-wall creases: two real contacts
+  RecordProperty("touching", touching);
+  RecordProperty("multiple", multiple);
+}
+
+}  // namespace
+}  // namespace sagmill::dem
