@@ -109,6 +109,8 @@ DrumParameters DrumParameters::from_config(const io::ConfigSection& drum) {
   p.shell_segments = static_cast<int>(drum.get_int("shell_segments", p.shell_segments, 8, 100000));
   p.axial_segments = static_cast<int>(drum.get_int("axial_segments", p.axial_segments, 1, 10000));
   p.end_walls = drum.get_bool("end_walls", p.end_walls);
+  p.axial_overhang_m =
+      drum.get_double("axial_overhang_m", p.axial_overhang_m, io::Range::closed(0.0, 10.0));
   const io::ConfigSection l = drum.section("lifters");
   p.lifters.count = static_cast<int>(l.get_int("count", p.lifters.count, 0, 1000));
   p.lifters.height_m = l.get_double("height_m", p.lifters.height_m, io::Range::positive());
@@ -128,6 +130,12 @@ void DrumParameters::validate(std::string_view source) const {
   if (!(length_m > 0.0 && length_m <= 100.0)) fail("length_m must be in (0, 100] m");
   if (shell_segments < 8) fail("shell_segments must be at least 8");
   if (axial_segments < 1) fail("axial_segments must be at least 1");
+  if (!(axial_overhang_m >= 0.0 && axial_overhang_m <= 10.0)) {
+    fail("axial_overhang_m must be in [0, 10] m");
+  }
+  if (axial_overhang_m > 0.0 && end_walls) {
+    fail("axial_overhang_m is for an open (periodic) drum: set end_walls = false");
+  }
   if (lifters.count < 0) fail("lifters.count must not be negative");
   if (lifters.count == 0) return;
   const double R = 0.5 * diameter_m;
@@ -223,8 +231,10 @@ TriangleMesh generate_drum_mesh(const DrumParameters& p) {
   const auto nz = static_cast<std::uint32_t>(p.axial_segments);
   std::vector<Vec3> v;
   v.reserve(static_cast<std::size_t>(P) * (nz + 1) + 2);
+  const double z0 = -p.axial_overhang_m;
+  const double span = p.length_m + 2.0 * p.axial_overhang_m;
   for (std::uint32_t k = 0; k <= nz; ++k) {
-    const double z = k == nz ? p.length_m : p.length_m * k / nz;
+    const double z = k == 0 ? z0 : (k == nz ? p.length_m + p.axial_overhang_m : z0 + span * k / nz);
     for (const ProfilePoint& q : prof)
       v.push_back({q.x, q.y, z});
   }

@@ -151,6 +151,17 @@ TEST(DrumMesh, PlainShellAndOpenTube) {
   EXPECT_GT(axis_facing_score(tube), 0.99);
 }
 
+TEST(DrumMesh, PeriodicSliceShellOverhangsItsEnds) {
+  DrumParameters p = tm::small_drum();
+  p.end_walls = false;
+  p.axial_overhang_m = 0.1;
+  const TriangleMesh m = generate_drum_mesh(p);
+  EXPECT_NEAR(m.bounds().min.z, -0.1, 1e-15);
+  EXPECT_NEAR(m.bounds().max.z, p.length_m + 0.1, 1e-15);
+  p.end_walls = true;
+  EXPECT_THROW(p.validate(), InputError);  // an overhang needs an open drum
+}
+
 TEST(DrumMesh, ImpossibleLiftersAreInputErrors) {
   DrumParameters p;
   p.lifters.count = 200;  // 200 × ~260 mm bases on an 18.8 m circumference

@@ -38,10 +38,14 @@ struct DrumParameters {
   int shell_segments = 240;  ///< polygon segments per full turn for the shell
   int axial_segments = 16;   ///< divisions along z (keeps triangles compact for the BVH)
   bool end_walls = true;     ///< closed drum (false: open tube, not watertight)
+  /// Open tube only: the shell runs from −overhang to L + overhang, so that spheres of an
+  /// axially periodic slice [0, L] never reach its rim (use ≥ largest radius + skin).
+  double axial_overhang_m = 0.0;
   LifterParameters lifters;
 
   /// Reads [drum] and [drum.lifters] (keys: diameter_m, length_m, shell_segments,
-  /// axial_segments, end_walls; count, height_m, top_width_m, face_angle_deg, phase_deg),
+  /// axial_segments, end_walls, axial_overhang_m; count, height_m, top_width_m,
+  /// face_angle_deg, phase_deg),
   /// defaults as above, then validate().
   static DrumParameters from_config(const io::ConfigSection& drum);
   /// InputError (naming `source`) when the lifters do not fit: height ≥ R/2, top wider than
