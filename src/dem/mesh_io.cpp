@@ -15,6 +15,7 @@
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/csv.hpp"
 #include "sagmill/io/error.hpp"
+#include "sagmill/io/vtk_writer.hpp"
 
 namespace sagmill::dem {
 
@@ -228,17 +229,15 @@ std::string mesh_file_content(const TriangleMesh& mesh, MeshFileFormat format,
     return s;
   }
   if (format == MeshFileFormat::vtk) {
-    s += "# vtk DataFile Version 3.0\n" + (note.empty() ? std::string("sagmill mesh") : note) +
-         "\nASCII\nDATASET POLYDATA\nPOINTS " + std::to_string(mesh.num_vertices()) + " double\n";
+    io::VtkPolyData vtk;
+    vtk.title = note.empty() ? std::string("sagmill mesh") : std::string(note);
     for (const Vec3& p : mesh.vertices())
-      s += f(p.x) + ' ' + f(p.y) + ' ' + f(p.z) + '\n';
-    s += "POLYGONS " + std::to_string(mesh.num_triangles()) + ' ' +
-         std::to_string(4 * mesh.num_triangles()) + '\n';
+      vtk.points.push_back({p.x, p.y, p.z});
     for (const auto& t : mesh.triangles()) {
-      s += "3 " + std::to_string(t[0]) + ' ' + std::to_string(t[1]) + ' ' + std::to_string(t[2]) +
-           '\n';
+      vtk.triangles.push_back(
+          {static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2])});
     }
-    return s;
+    return s + io::vtk_polydata_text(vtk);
   }
   if (!note.empty()) s += (note[0] == '#' ? "" : "# ") + note + '\n';
   for (const Vec3& p : mesh.vertices())

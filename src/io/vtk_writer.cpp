@@ -14,6 +14,15 @@ void append_number(std::string& out, double v) {
   out += buf;
 }
 
+void append_triple(std::string& out, const std::array<double, 3>& p) {
+  append_number(out, p[0]);
+  out += ' ';
+  append_number(out, p[1]);
+  out += ' ';
+  append_number(out, p[2]);
+  out += '\n';
+}
+
 std::string safe_name(const std::string& name) {
   std::string s = name;
   for (char& c : s) {
@@ -32,14 +41,8 @@ std::string vtk_polydata_text(const VtkPolyData& data) {
   }
   std::string out = "# vtk DataFile Version 3.0\n" + title + "\nASCII\nDATASET POLYDATA\n";
   out += "POINTS " + std::to_string(n) + " double\n";
-  for (const auto& p : data.points) {
-    append_number(out, p[0]);
-    out += ' ';
-    append_number(out, p[1]);
-    out += ' ';
-    append_number(out, p[2]);
-    out += '\n';
-  }
+  for (const auto& p : data.points)
+    append_triple(out, p);
   if (!data.triangles.empty()) {
     out += "POLYGONS " + std::to_string(data.triangles.size()) + " " +
            std::to_string(4 * data.triangles.size()) + "\n";
@@ -72,14 +75,8 @@ std::string vtk_polydata_text(const VtkPolyData& data) {
   for (const auto& v : data.point_vectors) {
     if (v.values.size() != n) throw std::invalid_argument("VTK: vector '" + v.name + "' length");
     out += "VECTORS " + safe_name(v.name) + " double\n";
-    for (const auto& p : v.values) {
-      append_number(out, p[0]);
-      out += ' ';
-      append_number(out, p[1]);
-      out += ' ';
-      append_number(out, p[2]);
-      out += '\n';
-    }
+    for (const auto& p : v.values)
+      append_triple(out, p);
   }
   return out;
 }
