@@ -1,0 +1,74 @@
+#pragma once
+// Broad phase: a cell grid (cell edge >= largest diameter + skin) sorted by counting
+// sort, and a half Verlet list in CSR form. Each pair is stored once, at the particle
+// with the smaller stable id, with its contact history (shear spring, rolling spring)
+// alongside so that the force loop does no lookups; at a rebuild the history moves to
+// the new list by merging the sorted partner ids. A transposed index lets every
+// particle gather, in a fixed order, the reactions of the pairs stored at its partners.
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "sagmill/dem/particles.hpp"
+
+namespace sagmill::dem {
+
+/// History of one pair (or wall) contact: Mindlin shear spring and EPSD rolling spring.
+struct ContactHistory {
+  double shear[3] = {0.0, 0.0, 0.0};
+  double roll[3] = {0.0, 0.0, 0.0};
+};
+
+/// What a pair stored at its owner passes to its partner: force and torque.
+struct PairReaction {
+  double f[3];
+  double t[3];
+};
+
+class NeighborList {
+ public:
+  /// Builds the list for cut-off r_i + r_j + skin, carrying the history of every pair
+  /// that is still listed. When `reorder` is true, `p` is first permuted along the cell
+  /// order and the permutation (new index k held old index order[k]) is returned in
+  /// `order`; otherwise `order` is left empty. Deterministic for any thread count.
+  void build(ParticleData& p, double skin, bool reorder, std::vector<std::uint32_t>& order);
+
+  /// Largest squared displacement since the last build.
+  double max_displacement2(const ParticleData& p) const;
+
+  std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+  std::size_t pair_count() const { return neighbors.size(); }
+  std::size_t bytes() const;
+  void clear();
+
+  // CSR of pairs by owner: owner i's partners are neighbors[offsets[i] .. offsets[i+1]),
+  // sorted by stable id.
+  std::vector<std::uint32_t> offsets;
+  std::vector<std::uint32_t> neighbors;
+  std::vector<ContactHistory> history;
+  std::vector<std::uint8_t> touching;  ///< 1 if the pair was in contact at the last force pass
+  std::vector<PairReaction> reaction;  ///< on the partner, valid when touching
+  // Transposed CSR: the slots where particle j is the partner, in slot order.
+  std::vector<std::uint32_t> partner_offsets;
+  std::vector<std::uint32_t> partner_slots;
+
+ private:
+  std::vector<double> x0_, y0_, z0_;  // positions at the last build
+  // Cell grid scratch, kept to avoid reallocating at every build.
+  std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_;
+  struct ChunkOut {
+    std::vector<std::uint32_t> nbr;
+    std::vector<ContactHistory> hist;
+    std::vector<std::uint8_t> touch;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> candidates;
+  };
+  std::vector<ChunkOut> chunks_;
+  std::vector<std::uint32_t> count_;
+  std::vector<std::uint32_t> old_offsets_, old_neighbors_;
+  std::vector<ContactHistory> old_history_;
+  std::vector<std::uint8_t> old_touching_;
+  std::vector<std::uint64_t> old_ids_;
+};
+
+}  // namespace sagmill::dem

@@ -1,0 +1,193 @@
+#pragma once
+// The DEM engine: spheres, walls, the Hertz–Mindlin contact law, a Verlet-list broad
+// phase and velocity-Verlet integration, with results bit-identical for any number of
+// OpenMP threads.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sagmill/dem/contact_model.hpp"
+#include "sagmill/dem/material.hpp"
+#include "sagmill/dem/neighbor_list.hpp"
+#include "sagmill/dem/particles.hpp"
+#include "sagmill/dem/vec3.hpp"
+#include "sagmill/dem/wall.hpp"
+
+namespace sagmill::io {
+class ConfigSection;
+}
+
+namespace sagmill::dem {
+
+struct SimulationSettings {
+  Vec3 gravity{0.0, -9.81, 0.0};  ///< m/s²; the toolkit's convention is gravity along -y
+  /// Time step (s); 0 picks rayleigh_fraction × the smallest particle Rayleigh time.
+  double time_step = 0.0;
+  /// Default step and stability limit as a fraction of the Rayleigh time.
+  double rayleigh_fraction = 0.2;
+  /// Accept a time step above the limit (at the user's risk).
+  bool force_time_step = false;
+  /// Verlet skin (m); 0 picks skin_fraction × the largest diameter.
+  double skin = 0.0;
+  double skin_fraction = 0.1;
+  /// Reorder particles along the cell order every this many list rebuilds (0: never).
+  int reorder_every = 10;
+  /// A contact overlap beyond this fraction of the smaller radius stops the run.
+  double max_overlap_fraction = 0.4;
+  ContactModelSpec model;
+};
+
+/// Reads the engine settings from a config section: time_step_s, rayleigh_fraction,
+/// force_time_step, skin_m, skin_fraction, reorder_every, max_overlap_fraction,
+/// gravity_m_s2 (3 numbers) and a [model] sub-table (normal, damping, tangential,
+/// rolling). Every value is range-checked.
+SimulationSettings read_simulation_settings(const io::ConfigSection& section);
+
+/// A sphere to add.
+struct ParticleSpec {
+  Vec3 position;
+  Vec3 velocity;
+  Vec3 angular_velocity;
+  double radius = 0.0;
+  int material = 0;
+};
+
+/// Loads a wall carries, accumulated over its contacts in particle order.
+struct WallLoad {
+  Vec3 force;          ///< force the particles exert on the wall (N)
+  Vec3 torque;         ///< torque of that force about the origin, plus rolling reactions (N m)
+  double power = 0.0;  ///< Σ F_wall→particle · v_wall: power the wall puts into the charge (W)
+  std::size_t contacts = 0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(SimulationSettings settings = {}, MaterialTable materials = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // --- set-up -------------------------------------------------------------------------
+  int add_material(const Material& m) { return materials_.add(m); }
+  void set_interaction(int a, int b, const Interaction& i) { materials_.set_interaction(a, b, i); }
+  const MaterialTable& materials() const { return materials_; }
+  /// Adds a sphere of mass ρ 4/3 π R³; returns its stable id. InputError on a bad radius
+  /// or material.
+  std::uint64_t add_particle(const ParticleSpec& p);
+  /// Returns the wall's index (its key in wall_load and in the contact history).
+  std::size_t add_wall(std::unique_ptr<Wall> wall);
+  Wall& wall(std::size_t index) { return *walls_.at(index); }
+  std::size_t wall_count() const { return walls_.size(); }
+  /// Called once per step with the time at which forces are about to be evaluated,
+  /// before the walls are posed: the place to drive ω(t) or other time-varying state.
+  void set_pre_force_hook(std::function<void(Simulation&, double t)> hook) {
+    hook_ = std::move(hook);
+  }
+
+  /// Validates the model and parameters, fixes the time step and computes the forces of
+  /// the initial state. Called by step() when needed; call it to get errors early.
+  void initialize();
+  /// Advances n steps. SimulationError on instability (which particle, where, when).
+  void step(std::uint64_t n = 1);
+  /// Forces a neighbour-list rebuild at the next step (e.g. after moving a wall far).
+  void request_rebuild() { rebuild_requested_ = true; }
+
+  // --- state -------------------------------------------------------------------------
+  const ParticleData& particles() const { return p_; }
+  /// Current index of the particle with stable id `id`.
+  std::size_t index_of(std::uint64_t id) const { return index_of_id_.at(id); }
+  /// Moves or re-launches a particle between steps (forces are recomputed).
+  void set_particle_state(std::uint64_t id, const Vec3& position, const Vec3& velocity,
+                          const Vec3& angular_velocity);
+  double time() const { return time_; }
+  std::uint64_t step_count() const { return step_; }
+  double time_step() const { return dt_; }
+  /// Smallest Rayleigh time over the particles (s).
+  double rayleigh_time() const { return rayleigh_time_; }
+  double skin() const { return skin_; }
+  const SimulationSettings& settings() const { return settings_; }
+  const ContactModel& contact_model() const { return model_; }
+
+  // --- measurements (all sums in particle-index order: thread-count independent) ------
+  const WallLoad& wall_load(std::size_t index) const { return wall_loads_.at(index); }
+  double translational_kinetic_energy() const;
+  double rotational_kinetic_energy() const;
+  double kinetic_energy() const {
+    return translational_kinetic_energy() + rotational_kinetic_energy();
+  }
+  /// Gravitational (relative to the origin) plus Hertz elastic energy of the current
+  /// overlaps (normal springs only).
+  double potential_energy() const;
+  Vec3 linear_momentum() const;
+  std::size_t pair_contact_count() const { return pair_contacts_; }
+  std::size_t wall_contact_count() const;
+  std::size_t contact_count() const { return pair_contacts_ + wall_contact_count(); }
+  std::size_t neighbor_rebuilds() const { return rebuilds_; }
+  std::size_t reorders() const { return reorders_; }
+  const NeighborList& neighbor_list() const { return nl_; }
+  /// Heap bytes of the particle arrays, neighbour list and wall history.
+  std::size_t memory_bytes() const;
+
+ private:
+  struct WallEntry {
+    std::uint32_t wall;
+    std::uint64_t feature;
+    ContactHistory history;
+    Vec3 force;   // on the particle
+    Vec3 torque;  // on the wall, about the origin
+    double power;
+  };
+  struct Fault {
+    std::string what;
+  };
+  struct Scratch;
+
+  void rebuild(bool reorder);
+  void compute_forces(double dt_history, double kick);
+  template <RollingKind kRolling>
+  void pair_forces(double dt_history);
+  template <RollingKind kRolling>
+  void gather_forces(double dt_history, double kick);
+  void finish_wall_entries();
+  void check_faults();
+  std::string where_when(std::size_t i) const;
+  std::string overlap_fault(std::size_t i, const std::string& other, double overlap,
+                            double radius) const;
+
+  SimulationSettings settings_;
+  MaterialTable materials_;
+  ContactModel model_;
+  ParticleData p_;
+  std::vector<std::size_t> index_of_id_;
+  std::vector<std::unique_ptr<Wall>> walls_;
+  std::vector<WallLoad> wall_loads_;
+  std::function<void(Simulation&, double)> hook_;
+  NeighborList nl_;
+  std::vector<std::uint32_t> order_;
+  // Wall contact history, CSR by particle index, and per-chunk output of the next step.
+  std::vector<std::uint32_t> wall_offsets_;
+  std::vector<WallEntry> wall_entries_;
+  std::vector<std::uint32_t> wall_count_;
+  std::vector<std::vector<WallEntry>> wall_chunk_out_;
+  std::vector<std::unique_ptr<Scratch>> scratch_;
+  std::vector<int> wall_material_;
+  std::vector<Fault> faults_;  // per chunk: the first fault found in it
+  std::vector<std::size_t> chunk_contacts_;
+
+  bool initialized_ = false;
+  bool rebuild_requested_ = false;
+  double dt_ = 0.0;
+  double rayleigh_time_ = 0.0;
+  double skin_ = 0.0;
+  double time_ = 0.0;
+  std::uint64_t step_ = 0;
+  std::size_t pair_contacts_ = 0;
+  std::size_t rebuilds_ = 0;
+  std::size_t reorders_ = 0;
+  int rebuilds_since_reorder_ = 0;
+};
+
+}  // namespace sagmill::dem

@@ -1,0 +1,248 @@
+#include "sagmill/dem/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "parallel.hpp"
+#include "sagmill/io/error.hpp"
+
+namespace sagmill::dem {
+
+using detail::for_each_chunk;
+
+void NeighborList::clear() {
+  offsets.assign(1, 0);
+  neighbors.clear();
+  history.clear();
+  touching.clear();
+  reaction.clear();
+  partner_offsets.assign(1, 0);
+  partner_slots.clear();
+  x0_.clear();
+  y0_.clear();
+  z0_.clear();
+}
+
+double NeighborList::max_displacement2(const ParticleData& p) const {
+  const auto n = static_cast<long>(p.size());
+  if (x0_.size() != p.size()) return std::numeric_limits<double>::infinity();
+  double m = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (long k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
+    m = std::max(m, dx * dx + dy * dy + dz * dz);
+  }
+  return m;
+}
+
+void NeighborList::build(ParticleData& p, double skin, bool reorder,
+                         std::vector<std::uint32_t>& order) {
+  order.clear();
+  const std::size_t n = p.size();
+  if (n > std::numeric_limits<std::uint32_t>::max() - 1) {
+    throw InputError("neighbour list: at most 4e9 particles");
+  }
+  // Keep the old list for the history transfer.
+  offsets.swap(old_offsets_);
+  neighbors.swap(old_neighbors_);
+  history.swap(old_history_);
+  touching.swap(old_touching_);
+  if (old_offsets_.size() != n + 1) {  // particles were added: start without history
+    old_offsets_.assign(n + 1, 0);
+    old_neighbors_.clear();
+  }
+  if (n == 0) {
+    clear();
+    return;
+  }
+
+  // Grid over the bounding box. Min/max reductions are exact, so the grid is the same
+  // for any thread count.
+  double lo[3] = {p.x[0], p.y[0], p.z[0]}, hi[3] = {p.x[0], p.y[0], p.z[0]};
+  double rmax = 0.0;
+  {
+    double lx = lo[0], ly = lo[1], lz = lo[2], hx = hi[0], hy = hi[1], hz = hi[2];
+    const auto nn = static_cast<long>(n);
+#pragma omp parallel for schedule(static) reduction(min                         \
+                                                    : lx, ly, lz) reduction(max \
+                                                                            : hx, hy, hz, rmax)
+    for (long k = 0; k < nn; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      lx = std::min(lx, p.x[i]);
+      ly = std::min(ly, p.y[i]);
+      lz = std::min(lz, p.z[i]);
+      hx = std::max(hx, p.x[i]);
+      hy = std::max(hy, p.y[i]);
+      hz = std::max(hz, p.z[i]);
+      rmax = std::max(rmax, p.radius[i]);
+    }
+    lo[0] = lx, lo[1] = ly, lo[2] = lz, hi[0] = hx, hi[1] = hy, hi[2] = hz;
+  }
+  if (!std::isfinite(lo[0] + lo[1] + lo[2] + hi[0] + hi[1] + hi[2])) {
+    throw SimulationError("neighbour list: a particle position is not finite");
+  }
+  double cell = 2.0 * rmax + skin;
+  long dims[3];
+  const double max_cells = std::max(64.0, 4.0 * static_cast<double>(n));
+  for (;;) {
+    double total = 1.0;
+    for (int a = 0; a < 3; ++a) {
+      dims[a] = static_cast<long>(std::floor((hi[a] - lo[a]) / cell)) + 1;
+      total *= static_cast<double>(dims[a]);
+    }
+    if (total <= max_cells) break;
+    // A sparse cloud (a few particles far away): coarser cells keep the grid O(N).
+    cell *= std::max(1.01, std::cbrt(total / max_cells));
+  }
+  const std::size_t ncells = static_cast<std::size_t>(dims[0] * dims[1] * dims[2]);
+  const double inv_cell = 1.0 / cell;
+  auto cell_coord = [&](double v, int a) {
+    const long c = static_cast<long>((v - lo[a]) * inv_cell);
+    return std::min(std::max(c, 0L), dims[a] - 1);
+  };
+
+  cell_of_.resize(n);
+  {
+    const auto nn = static_cast<long>(n);
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < nn; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      cell_of_[i] = static_cast<std::uint32_t>(
+          (cell_coord(p.x[i], 0) * dims[1] + cell_coord(p.y[i], 1)) * dims[2] +
+          cell_coord(p.z[i], 2));
+    }
+  }
+  // Counting sort by cell: O(N + cells), stable.
+  cell_start_.assign(ncells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    ++cell_start_[cell_of_[i] + 1];
+  for (std::size_t c = 0; c < ncells; ++c)
+    cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+
+  const bool permuted = reorder;
+  if (permuted) {
+    old_ids_ = p.id;
+    order = cell_items_;
+    p.permute(order);
+    std::vector<std::uint32_t> cells(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      cells[k] = cell_of_[order[k]];
+      cell_items_[k] = static_cast<std::uint32_t>(k);
+    }
+    cell_of_.swap(cells);
+  }
+  const std::vector<std::uint64_t>& old_ids = permuted ? old_ids_ : p.id;
+
+  const std::size_t nchunks = detail::chunk_count(n);
+  if (chunks_.size() < nchunks) chunks_.resize(nchunks);
+  count_.resize(n);
+  for_each_chunk(n, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    ChunkOut& out = chunks_[chunk];
+    out.nbr.clear();
+    out.hist.clear();
+    out.touch.clear();
+    auto& cand = out.candidates;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+      const std::uint64_t idi = p.id[i];
+      const std::uint32_t c = cell_of_[i];
+      const long cz = static_cast<long>(c) % dims[2];
+      const long cy = (static_cast<long>(c) / dims[2]) % dims[1];
+      const long cx = static_cast<long>(c) / (dims[2] * dims[1]);
+      cand.clear();
+      for (long ax = std::max(cx - 1, 0L); ax <= std::min(cx + 1, dims[0] - 1); ++ax) {
+        for (long ay = std::max(cy - 1, 0L); ay <= std::min(cy + 1, dims[1] - 1); ++ay) {
+          const long row = (ax * dims[1] + ay) * dims[2];
+          const long z0 = std::max(cz - 1, 0L), z1 = std::min(cz + 1, dims[2] - 1);
+          // The z-neighbours of a row are adjacent cells: one contiguous item range.
+          const std::uint32_t kb = cell_start_[static_cast<std::size_t>(row + z0)];
+          const std::uint32_t ke = cell_start_[static_cast<std::size_t>(row + z1 + 1)];
+          for (std::uint32_t k = kb; k < ke; ++k) {
+            const std::uint32_t j = cell_items_[k];
+            if (p.id[j] <= idi) continue;
+            const double dx = xi - p.x[j], dy = yi - p.y[j], dz = zi - p.z[j];
+            const double cut = ri + p.radius[j] + skin;
+            if (dx * dx + dy * dy + dz * dz < cut * cut) cand.emplace_back(p.id[j], j);
+          }
+        }
+      }
+      std::sort(cand.begin(), cand.end());
+      // Merge with the old list of this particle (both sorted by partner id).
+      const std::size_t oi = permuted ? order[i] : i;
+      std::uint32_t s = old_offsets_[oi];
+      const std::uint32_t se = old_offsets_[oi + 1];
+      for (const auto& [pid, j] : cand) {
+        while (s < se && old_ids[old_neighbors_[s]] < pid)
+          ++s;
+        out.nbr.push_back(j);
+        if (s < se && old_ids[old_neighbors_[s]] == pid) {
+          out.hist.push_back(old_history_[s]);
+          out.touch.push_back(old_touching_[s]);
+        } else {
+          out.hist.push_back(ContactHistory{});
+          out.touch.push_back(0);
+        }
+      }
+      count_[i] = static_cast<std::uint32_t>(cand.size());
+    }
+  });
+
+  offsets.resize(n + 1);
+  offsets[0] = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    offsets[i + 1] = offsets[i] + count_[i];
+  const std::size_t slots = offsets[n];
+  neighbors.resize(slots);
+  history.resize(slots);
+  touching.resize(slots);
+  reaction.resize(slots);
+  for_each_chunk(n, [&](std::size_t chunk, std::size_t begin, std::size_t) {
+    const ChunkOut& out = chunks_[chunk];
+    const std::size_t at = offsets[begin];
+    std::copy(out.nbr.begin(), out.nbr.end(), neighbors.begin() + static_cast<long>(at));
+    std::copy(out.hist.begin(), out.hist.end(), history.begin() + static_cast<long>(at));
+    std::copy(out.touch.begin(), out.touch.end(), touching.begin() + static_cast<long>(at));
+  });
+
+  // Transposed index, filled in slot order so every particle gathers in a fixed order.
+  partner_offsets.assign(n + 1, 0);
+  for (std::size_t s = 0; s < slots; ++s)
+    ++partner_offsets[neighbors[s] + 1];
+  for (std::size_t i = 0; i < n; ++i)
+    partner_offsets[i + 1] += partner_offsets[i];
+  partner_slots.resize(slots);
+  {
+    std::vector<std::uint32_t> fill(partner_offsets.begin(), partner_offsets.end() - 1);
+    for (std::size_t s = 0; s < slots; ++s) {
+      partner_slots[fill[neighbors[s]]++] = static_cast<std::uint32_t>(s);
+    }
+  }
+
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+}
+
+std::size_t NeighborList::bytes() const {
+  auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t b = cap(offsets) + cap(neighbors) + cap(history) + cap(touching) + cap(reaction) +
+                  cap(partner_offsets) + cap(partner_slots) + cap(x0_) + cap(y0_) + cap(z0_) +
+                  cap(cell_of_) + cap(cell_start_) + cap(cell_items_) + cap(count_) +
+                  cap(old_offsets_) + cap(old_neighbors_) + cap(old_history_) + cap(old_touching_) +
+                  cap(old_ids_);
+  for (const auto& c : chunks_) {
+    b += cap(c.nbr) + cap(c.hist) + cap(c.touch) + cap(c.candidates);
+  }
+  return b;
+}
+
+}  // namespace sagmill::dem

@@ -1,0 +1,49 @@
+#pragma once
+// Work split into fixed-size chunks of particles. Anything a chunk appends to goes into
+// that chunk's own buffer, and buffers are joined in chunk order, so the result does not
+// depend on how many threads ran or which thread took which chunk.
+#include <omp.h>
+
+#include <cstddef>
+
+namespace sagmill::dem::detail {
+
+constexpr std::size_t kChunk = 1024;
+
+inline std::size_t chunk_count(std::size_t n) {
+  return (n + kChunk - 1) / kChunk;
+}
+
+/// Calls f(chunk, begin, end) for every chunk of [0, n), in parallel.
+template <class F>
+void for_each_chunk(std::size_t n, F&& f) {
+  const auto chunks = static_cast<long>(chunk_count(n));
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long c = 0; c < chunks; ++c) {
+    const std::size_t begin = static_cast<std::size_t>(c) * kChunk;
+    const std::size_t end = begin + kChunk < n ? begin + kChunk : n;
+    f(static_cast<std::size_t>(c), begin, end);
+  }
+}
+
+/// Σ term(i) over [0, n) in a fixed association: per-chunk partial sums added in chunk
+/// order. Same bits for any thread count.
+template <class F>
+double deterministic_sum(std::size_t n, F&& term) {
+  const std::size_t chunks = chunk_count(n);
+  double total = 0.0;
+  if (chunks == 0) return total;
+  double* partial = new double[chunks];
+  for_each_chunk(n, [&](std::size_t c, std::size_t b, std::size_t e) {
+    double s = 0.0;
+    for (std::size_t i = b; i < e; ++i)
+      s += term(i);
+    partial[c] = s;
+  });
+  for (std::size_t c = 0; c < chunks; ++c)
+    total += partial[c];
+  delete[] partial;
+  return total;
+}
+
+}  // namespace sagmill::dem::detail

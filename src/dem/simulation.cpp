@@ -1,0 +1,543 @@
+#include "sagmill/dem/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "parallel.hpp"
+#include "sagmill/dem/time_step.hpp"
+#include "sagmill/io/config.hpp"
+#include "sagmill/io/error.hpp"
+
+namespace sagmill::dem {
+
+using detail::chunk_count;
+using detail::deterministic_sum;
+using detail::for_each_chunk;
+
+struct Simulation::Scratch {
+  std::vector<WallContact> contacts;
+  std::vector<std::uint32_t> wall_of;
+};
+
+namespace {
+
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+std::string fmt(const Vec3& v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << v.x << ", " << v.y << ", " << v.z << ")";
+  return s.str();
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+void check_setting(bool ok, const std::string& what) {
+  if (!ok) throw InputError("DEM settings: " + what);
+}
+
+}  // namespace
+
+Simulation::Simulation(SimulationSettings settings, MaterialTable materials)
+    : settings_(std::move(settings)), materials_(std::move(materials)), model_(settings_.model) {
+  const auto& s = settings_;
+  check_setting(finite(s.gravity), "gravity must be finite");
+  check_setting(
+      std::isfinite(s.time_step) && s.time_step >= 0.0,
+      "time_step must be >= 0 (0 picks it from the Rayleigh time), got " + fmt(s.time_step));
+  check_setting(s.rayleigh_fraction > 0.0 && s.rayleigh_fraction <= 1.0,
+                "rayleigh_fraction must lie in (0, 1], got " + fmt(s.rayleigh_fraction));
+  check_setting(std::isfinite(s.skin) && s.skin >= 0.0, "skin must be >= 0, got " + fmt(s.skin));
+  check_setting(s.skin_fraction > 0.0 && s.skin_fraction <= 10.0,
+                "skin_fraction must lie in (0, 10], got " + fmt(s.skin_fraction));
+  check_setting(s.reorder_every >= 0, "reorder_every must be >= 0");
+  check_setting(s.max_overlap_fraction > 0.0 && s.max_overlap_fraction <= 1.0,
+                "max_overlap_fraction must lie in (0, 1], got " + fmt(s.max_overlap_fraction));
+}
+
+Simulation::~Simulation() = default;
+
+std::uint64_t Simulation::add_particle(const ParticleSpec& spec) {
+  if (!(spec.radius > 0.0) || !std::isfinite(spec.radius)) {
+    throw InputError("particle: radius must be positive and finite, got " + fmt(spec.radius));
+  }
+  if (!finite(spec.position) || !finite(spec.velocity) || !finite(spec.angular_velocity)) {
+    throw InputError("particle: position, velocity and angular velocity must be finite");
+  }
+  const Material& m = materials_[spec.material];  // InputError for an unknown id
+  const double mass = m.density * (4.0 / 3.0) * M_PI * spec.radius * spec.radius * spec.radius;
+  const std::uint64_t id = index_of_id_.size();
+  index_of_id_.push_back(p_.size());
+  p_.push_back(spec.position, spec.velocity, spec.angular_velocity, spec.radius, mass,
+               0.4 * mass * spec.radius * spec.radius, spec.material, id);
+  initialized_ = false;
+  return id;
+}
+
+std::size_t Simulation::add_wall(std::unique_ptr<Wall> wall) {
+  if (!wall) throw InputError("add_wall: null wall");
+  walls_.push_back(std::move(wall));
+  wall_loads_.emplace_back();
+  initialized_ = false;
+  return walls_.size() - 1;
+}
+
+void Simulation::set_particle_state(std::uint64_t id, const Vec3& position, const Vec3& velocity,
+                                    const Vec3& angular_velocity) {
+  if (id >= index_of_id_.size()) throw InputError("no particle with id " + std::to_string(id));
+  const std::size_t i = index_of_id_[id];
+  p_.x[i] = position.x, p_.y[i] = position.y, p_.z[i] = position.z;
+  p_.vx[i] = velocity.x, p_.vy[i] = velocity.y, p_.vz[i] = velocity.z;
+  p_.wx[i] = angular_velocity.x, p_.wy[i] = angular_velocity.y, p_.wz[i] = angular_velocity.z;
+  rebuild_requested_ = true;
+  initialized_ = false;
+}
+
+void Simulation::initialize() {
+  if (materials_.size() == 0) throw InputError("DEM: no materials defined");
+  model_.init(materials_);
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const int m = walls_[w]->material();
+    if (m < 0 || static_cast<std::size_t>(m) >= materials_.size()) {
+      throw InputError("wall " + std::to_string(w) + ": material id " + std::to_string(m) +
+                       " is not defined");
+    }
+  }
+  // Rayleigh time of the smallest, stiffest particle.
+  rayleigh_time_ = std::numeric_limits<double>::infinity();
+  std::size_t critical = 0;
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const Material& m = materials_[p_.material[i]];
+    const double tr = dem::rayleigh_time(p_.radius[i], m.density, m.shear_modulus, m.poisson);
+    if (tr < rayleigh_time_) rayleigh_time_ = tr, critical = i;
+    rmax = std::max(rmax, p_.radius[i]);
+  }
+  const double limit = settings_.rayleigh_fraction * rayleigh_time_;
+  if (settings_.time_step == 0.0) {
+    if (p_.size() == 0) throw InputError("DEM: no particles, so no time step can be derived");
+    dt_ = limit;
+  } else {
+    dt_ = settings_.time_step;
+    if (dt_ > limit && !settings_.force_time_step) {
+      throw InputError("DEM: time step " + fmt(dt_) + " s exceeds the stability limit " +
+                       fmt(limit) + " s (" + fmt(100.0 * settings_.rayleigh_fraction) +
+                       " % of the Rayleigh time " + fmt(rayleigh_time_) + " s of particle id " +
+                       std::to_string(p_.id[critical]) + "); use a step <= " + fmt(limit) +
+                       " s or set force_time_step");
+    }
+  }
+  skin_ = settings_.skin > 0.0 ? settings_.skin : settings_.skin_fraction * 2.0 * rmax;
+  // Particles appended since the last build keep no wall history yet.
+  if (wall_offsets_.empty()) wall_offsets_.assign(1, 0);
+  wall_offsets_.resize(p_.size() + 1, wall_offsets_.back());
+  const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
+  while (scratch_.size() < threads)
+    scratch_.push_back(std::make_unique<Scratch>());
+  rebuild(settings_.reorder_every > 0);
+  compute_forces(0.0, 0.0);
+  initialized_ = true;
+}
+
+void Simulation::rebuild(bool reorder) {
+  nl_.build(p_, skin_, reorder, order_);
+  if (!order_.empty()) {
+    const std::size_t n = p_.size();
+    for (std::size_t k = 0; k < n; ++k)
+      index_of_id_[p_.id[k]] = k;
+    std::vector<std::uint32_t> offsets(n + 1, 0);
+    std::vector<WallEntry> entries;
+    entries.reserve(wall_entries_.size());
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t o = order_[k];
+      for (std::uint32_t e = wall_offsets_[o]; e < wall_offsets_[o + 1]; ++e) {
+        entries.push_back(wall_entries_[e]);
+      }
+      offsets[k + 1] = static_cast<std::uint32_t>(entries.size());
+    }
+    wall_offsets_.swap(offsets);
+    wall_entries_.swap(entries);
+    ++reorders_;
+    rebuilds_since_reorder_ = 0;
+  }
+  for (auto& w : walls_) {
+    w->rebuild(p_.size(), p_.x.data(), p_.y.data(), p_.z.data(), p_.radius.data(), skin_);
+  }
+  ++rebuilds_;
+  ++rebuilds_since_reorder_;
+  rebuild_requested_ = false;
+}
+
+void Simulation::step(std::uint64_t n) {
+  if (!initialized_) initialize();
+  const double half = 0.5 * dt_;
+  const double limit2 = 0.25 * skin_ * skin_;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const auto np = static_cast<long>(p_.size());
+    // Velocity Verlet, first half: kick with the forces of the current state, drift.
+#pragma omp parallel for schedule(static)
+    for (long q = 0; q < np; ++q) {
+      const auto i = static_cast<std::size_t>(q);
+      const double a = half / p_.mass[i];
+      const double b = half / p_.inertia[i];
+      p_.vx[i] += a * p_.fx[i];
+      p_.vy[i] += a * p_.fy[i];
+      p_.vz[i] += a * p_.fz[i];
+      p_.wx[i] += b * p_.tx[i];
+      p_.wy[i] += b * p_.ty[i];
+      p_.wz[i] += b * p_.tz[i];
+      p_.x[i] += dt_ * p_.vx[i];
+      p_.y[i] += dt_ * p_.vy[i];
+      p_.z[i] += dt_ * p_.vz[i];
+    }
+    time_ += dt_;
+    ++step_;
+    if (hook_) hook_(*this, time_);
+    for (auto& w : walls_)
+      w->set_time(time_);
+    if (rebuild_requested_ || nl_.max_displacement2(p_) > limit2) {
+      const bool reorder =
+          settings_.reorder_every > 0 && rebuilds_since_reorder_ >= settings_.reorder_every;
+      rebuild(reorder);
+    }
+    // Second half: forces of the new state, kick.
+    compute_forces(dt_, half);
+  }
+}
+
+void Simulation::compute_forces(double dt_history, double kick) {
+  const std::size_t chunks = chunk_count(p_.size());
+  faults_.assign(chunks, Fault{});
+  chunk_contacts_.assign(chunks, 0);
+  wall_count_.resize(p_.size());
+  if (wall_chunk_out_.size() < chunks) wall_chunk_out_.resize(chunks);
+  wall_material_.resize(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    wall_material_[w] = walls_[w]->material();
+  switch (model_.rolling()) {
+    case RollingKind::none:
+      pair_forces<RollingKind::none>(dt_history);
+      check_faults();
+      gather_forces<RollingKind::none>(dt_history, kick);
+      break;
+    case RollingKind::cdt:
+      pair_forces<RollingKind::cdt>(dt_history);
+      check_faults();
+      gather_forces<RollingKind::cdt>(dt_history, kick);
+      break;
+    case RollingKind::epsd:
+      pair_forces<RollingKind::epsd>(dt_history);
+      check_faults();
+      gather_forces<RollingKind::epsd>(dt_history, kick);
+      break;
+  }
+  finish_wall_entries();
+  check_faults();
+}
+
+void Simulation::check_faults() {
+  pair_contacts_ = 0;
+  for (const auto c : chunk_contacts_)
+    pair_contacts_ += c;
+  for (const auto& f : faults_) {
+    // The first chunk's fault: the lowest particle index, whatever the thread count.
+    if (!f.what.empty()) throw SimulationError(f.what);
+  }
+}
+
+std::string Simulation::where_when(std::size_t i) const {
+  return "particle id " + std::to_string(p_.id[i]) + " at " + fmt(p_.position(i)) + " m, time " +
+         fmt(time_) + " s (step " + std::to_string(step_) + ")";
+}
+
+std::string Simulation::overlap_fault(std::size_t i, const std::string& other, double overlap,
+                                      double radius) const {
+  return "DEM unstable: " + where_when(i) + ": overlap " + fmt(overlap) + " m with " + other +
+         " is " + fmt(100.0 * overlap / radius) + " % of the radius " + fmt(radius) + " m (limit " +
+         fmt(100.0 * settings_.max_overlap_fraction) + " %); the time step " + fmt(dt_) +
+         " s may be too large for this impact speed, or particles were placed overlapping";
+}
+
+template <RollingKind kRolling>
+void Simulation::pair_forces(double dt) {
+  const PairCoefficients* table = model_.table();
+  const std::size_t nm = model_.material_count();
+  const double max_ov = settings_.max_overlap_fraction;
+  const std::uint32_t* off = nl_.offsets.data();
+  const std::uint32_t* nbr = nl_.neighbors.data();
+  ContactHistory* hist = nl_.history.data();
+  std::uint8_t* touching = nl_.touching.data();
+  PairReaction* reaction = nl_.reaction.data();
+  const double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
+  const double *vx = p_.vx.data(), *vy = p_.vy.data(), *vz = p_.vz.data();
+  const double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
+  const double *rad = p_.radius.data(), *mass = p_.mass.data(), *inertia = p_.inertia.data();
+  const std::int32_t* mat = p_.material.data();
+  double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
+  double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
+
+  for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    std::size_t contacts = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 xi{x[i], y[i], z[i]}, vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
+      const double ri = rad[i], mi = mass[i];
+      const PairCoefficients* row = table + static_cast<std::size_t>(mat[i]) * nm;
+      Vec3 f{}, t{};
+      for (std::uint32_t s = off[i]; s < off[i + 1]; ++s) {
+        const std::uint32_t j = nbr[s];
+        const Vec3 d{xi.x - x[j], xi.y - y[j], xi.z - z[j]};
+        const double rj = rad[j];
+        const double cut = ri + rj;
+        const double r2 = norm2(d);
+        if (r2 >= cut * cut) {
+          if (touching[s]) {
+            hist[s] = ContactHistory{};
+            touching[s] = 0;
+          }
+          continue;
+        }
+        const double r = std::sqrt(r2);
+        ContactKinematics k;
+        k.n = d * (1.0 / r);
+        k.overlap = cut - r;
+        if (k.overlap > max_ov * std::min(ri, rj) && faults_[chunk].what.empty()) {
+          faults_[chunk].what = overlap_fault(i, "particle id " + std::to_string(p_.id[j]),
+                                              k.overlap, std::min(ri, rj));
+        }
+        const double mj = mass[j];
+        const double ci = ri - 0.5 * k.overlap, cj = rj - 0.5 * k.overlap;
+        const Vec3 wj{wx[j], wy[j], wz[j]};
+        k.v_rel = vi - Vec3{vx[j], vy[j], vz[j]};
+        k.arm_omega = wi * ci + wj * cj;
+        k.omega_rel = wi - wj;
+        k.r_eff = ri * rj / cut;
+        k.m_eff = mi * mj / (mi + mj);
+        if constexpr (kRolling == RollingKind::epsd) {
+          k.i_roll = 1.0 / (1.0 / (inertia[i] + mi * ri * ri) + 1.0 / (inertia[j] + mj * rj * rj));
+        }
+        const ContactForces c =
+            evaluate_contact<kRolling>(row[mat[j]], k, dt, hist[s].shear, hist[s].roll);
+        const Vec3 nt = cross(k.n, c.tangential);
+        f += c.force;
+        t += c.rolling - nt * ci;
+        const Vec3 tj = -(c.rolling + nt * cj);
+        reaction[s] = {{-c.force.x, -c.force.y, -c.force.z}, {tj.x, tj.y, tj.z}};
+        touching[s] = 1;
+        ++contacts;
+      }
+      fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+      tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
+    }
+    chunk_contacts_[chunk] = contacts;
+  });
+}
+
+template <RollingKind kRolling>
+void Simulation::gather_forces(double dt, double kick) {
+  const PairCoefficients* table = model_.table();
+  const std::size_t nm = model_.material_count();
+  const double max_ov = settings_.max_overlap_fraction;
+  const Vec3 g = settings_.gravity;
+  const std::uint32_t* poff = nl_.partner_offsets.data();
+  const std::uint32_t* pslot = nl_.partner_slots.data();
+  const std::uint8_t* touching = nl_.touching.data();
+  const PairReaction* reaction = nl_.reaction.data();
+  const std::size_t nwalls = walls_.size();
+
+  for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+    auto& out = wall_chunk_out_[chunk];
+    out.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      Vec3 f{p_.fx[i], p_.fy[i], p_.fz[i]}, t{p_.tx[i], p_.ty[i], p_.tz[i]};
+      for (std::uint32_t k = poff[i]; k < poff[i + 1]; ++k) {
+        const std::uint32_t s = pslot[k];
+        if (!touching[s]) continue;
+        f += Vec3{reaction[s].f[0], reaction[s].f[1], reaction[s].f[2]};
+        t += Vec3{reaction[s].t[0], reaction[s].t[1], reaction[s].t[2]};
+      }
+      const Vec3 xi = p_.position(i);
+      const double ri = p_.radius[i], mi = p_.mass[i];
+      const Vec3 vi = p_.velocity(i), wi = p_.angular_velocity(i);
+      std::uint32_t count = 0;
+      if (nwalls > 0) {
+        sc.contacts.clear();
+        sc.wall_of.clear();
+        for (std::size_t w = 0; w < nwalls; ++w) {
+          walls_[w]->find_contacts(i, xi, ri, sc.contacts);
+          sc.wall_of.resize(sc.contacts.size(), static_cast<std::uint32_t>(w));
+        }
+        const PairCoefficients* row = table + static_cast<std::size_t>(p_.material[i]) * nm;
+        const std::uint32_t ob = wall_offsets_[i], oe = wall_offsets_[i + 1];
+        for (std::size_t q = 0; q < sc.contacts.size(); ++q) {
+          const WallContact& wc = sc.contacts[q];
+          const std::uint32_t w = sc.wall_of[q];
+          WallEntry e{w, wc.feature, ContactHistory{}, {}, {}, 0.0};
+          for (std::uint32_t o = ob; o < oe; ++o) {
+            if (wall_entries_[o].wall == w && wall_entries_[o].feature == wc.feature) {
+              e.history = wall_entries_[o].history;
+              break;
+            }
+          }
+          if (wc.overlap > max_ov * ri && faults_[chunk].what.empty()) {
+            faults_[chunk].what = overlap_fault(i, "wall " + std::to_string(w), wc.overlap, ri);
+          }
+          ContactKinematics k;
+          k.n = wc.normal;
+          k.overlap = wc.overlap;
+          const double ci = ri - wc.overlap;
+          k.v_rel = vi - wc.wall_velocity;
+          k.arm_omega = wi * ci;
+          k.omega_rel = wi;
+          k.r_eff = ri;
+          k.m_eff = mi;
+          k.i_roll = p_.inertia[i] + mi * ri * ri;
+          const ContactForces c = evaluate_contact<kRolling>(row[wall_material_[w]], k, dt,
+                                                             e.history.shear, e.history.roll);
+          f += c.force;
+          t += c.rolling - cross(k.n, c.tangential) * ci;
+          e.force = c.force;
+          e.torque = cross(wc.point, -c.force) - c.rolling;
+          e.power = dot(c.force, wc.wall_velocity);
+          out.push_back(e);
+          ++count;
+        }
+      }
+      wall_count_[i] = count;
+      f += g * mi;
+      p_.fx[i] = f.x, p_.fy[i] = f.y, p_.fz[i] = f.z;
+      p_.tx[i] = t.x, p_.ty[i] = t.y, p_.tz[i] = t.z;
+      if (kick > 0.0) {
+        const double a = kick / mi, b = kick / p_.inertia[i];
+        p_.vx[i] += a * f.x, p_.vy[i] += a * f.y, p_.vz[i] += a * f.z;
+        p_.wx[i] += b * t.x, p_.wy[i] += b * t.y, p_.wz[i] += b * t.z;
+      }
+      if (!(finite(xi) && finite(p_.velocity(i)) && finite(p_.angular_velocity(i))) &&
+          faults_[chunk].what.empty()) {
+        faults_[chunk].what = "DEM unstable: " + where_when(i) +
+                              " has a non-finite state (velocity " + fmt(p_.velocity(i)) +
+                              " m/s, angular velocity " + fmt(p_.angular_velocity(i)) + " rad/s)";
+      }
+    }
+  });
+}
+
+void Simulation::finish_wall_entries() {
+  const std::size_t n = p_.size();
+  wall_offsets_.resize(n + 1);
+  wall_offsets_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    wall_offsets_[i + 1] = wall_offsets_[i] + wall_count_[i];
+  wall_entries_.resize(wall_offsets_[n]);
+  const std::size_t chunks = chunk_count(n);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const auto& out = wall_chunk_out_[c];
+    std::copy(out.begin(), out.end(),
+              wall_entries_.begin() + static_cast<long>(wall_offsets_[c * detail::kChunk]));
+  }
+  for (auto& l : wall_loads_)
+    l = WallLoad{};
+  for (const auto& e : wall_entries_) {
+    WallLoad& l = wall_loads_[e.wall];
+    l.force -= e.force;
+    l.torque += e.torque;
+    l.power += e.power;
+    ++l.contacts;
+  }
+}
+
+std::size_t Simulation::wall_contact_count() const {
+  return wall_entries_.size();
+}
+
+double Simulation::translational_kinetic_energy() const {
+  return deterministic_sum(p_.size(),
+                           [&](std::size_t i) { return 0.5 * p_.mass[i] * norm2(p_.velocity(i)); });
+}
+
+double Simulation::rotational_kinetic_energy() const {
+  return deterministic_sum(p_.size(), [&](std::size_t i) {
+    return 0.5 * p_.inertia[i] * norm2(p_.angular_velocity(i));
+  });
+}
+
+Vec3 Simulation::linear_momentum() const {
+  const std::size_t n = p_.size();
+  return {deterministic_sum(n, [&](std::size_t i) { return p_.mass[i] * p_.vx[i]; }),
+          deterministic_sum(n, [&](std::size_t i) { return p_.mass[i] * p_.vy[i]; }),
+          deterministic_sum(n, [&](std::size_t i) { return p_.mass[i] * p_.vz[i]; })};
+}
+
+double Simulation::potential_energy() const {
+  if (model_.material_count() != materials_.size()) return 0.0;  // not initialised
+  const Vec3 g = settings_.gravity;
+  return deterministic_sum(p_.size(), [&](std::size_t i) {
+    const Vec3 xi = p_.position(i);
+    double u = -p_.mass[i] * dot(g, xi);
+    const double ri = p_.radius[i];
+    const int mi = p_.material[i];
+    for (std::uint32_t s = nl_.offsets[i]; s < nl_.offsets[i + 1]; ++s) {
+      const std::uint32_t j = nl_.neighbors[s];
+      const double cut = ri + p_.radius[j];
+      const double r = norm(xi - p_.position(j));
+      if (r < cut) {
+        u += HertzNormal::energy(model_.pair(mi, p_.material[j]).e_star, ri * p_.radius[j] / cut,
+                                 cut - r);
+      }
+    }
+    thread_local std::vector<WallContact> contacts;
+    for (const auto& w : walls_) {
+      contacts.clear();
+      w->find_contacts(i, xi, ri, contacts);
+      for (const auto& c : contacts) {
+        u += HertzNormal::energy(model_.pair(mi, w->material()).e_star, ri, c.overlap);
+      }
+    }
+    return u;
+  });
+}
+
+std::size_t Simulation::memory_bytes() const {
+  auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t b = p_.bytes() + nl_.bytes() + cap(index_of_id_) + cap(order_) + cap(wall_offsets_) +
+                  cap(wall_entries_) + cap(wall_count_);
+  for (const auto& c : wall_chunk_out_)
+    b += cap(c);
+  return b;
+}
+
+SimulationSettings read_simulation_settings(const io::ConfigSection& s) {
+  SimulationSettings out;
+  const auto g = s.get_double_array("gravity_m_s2", {0.0, -9.81, 0.0});
+  if (g.size() != 3) {
+    throw InputError(s.where("gravity_m_s2") + ": needs 3 numbers (x, y, z), got " +
+                     std::to_string(g.size()));
+  }
+  out.gravity = {g[0], g[1], g[2]};
+  out.time_step = s.get_double("time_step_s", 0.0, io::Range::non_negative());
+  out.rayleigh_fraction = s.get_double("rayleigh_fraction", 0.2, {0.0, 1.0, true, false});
+  out.force_time_step = s.get_bool("force_time_step", false);
+  out.skin = s.get_double("skin_m", 0.0, io::Range::non_negative());
+  out.skin_fraction = s.get_double("skin_fraction", 0.1, {0.0, 10.0, true, false});
+  out.reorder_every = static_cast<int>(s.get_int("reorder_every", 10, 0, 1000000));
+  out.max_overlap_fraction = s.get_double("max_overlap_fraction", 0.4, {0.0, 1.0, true, false});
+  const auto m = s.section("model");
+  out.model.normal = m.get_string("normal", "hertz", {"hertz"});
+  out.model.damping = m.get_string("damping", "restitution", {"restitution", "none"});
+  out.model.tangential = m.get_string("tangential", "mindlin", {"mindlin", "none"});
+  out.model.rolling = m.get_string("rolling", "cdt", {"none", "cdt", "epsd"});
+  return out;
+}
+
+}  // namespace sagmill::dem
