@@ -28,7 +28,7 @@ double NeighborList::max_displacement2(const ParticleData& p) const {
   const auto n = static_cast<long>(p.size());
   if (x0_.size() != p.size()) return std::numeric_limits<double>::infinity();
   double m = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : m)
+#pragma omp parallel for schedule(static) reduction(max : m) if (n >= detail::kParallelMin)
   for (long k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
     const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
@@ -65,9 +65,10 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   {
     double lx = lo[0], ly = lo[1], lz = lo[2], hx = hi[0], hy = hi[1], hz = hi[2];
     const auto nn = static_cast<long>(n);
-#pragma omp parallel for schedule(static) reduction(min                         \
-                                                    : lx, ly, lz) reduction(max \
-                                                                            : hx, hy, hz, rmax)
+#pragma omp parallel for reduction(min           \
+                                   : lx, ly, lz) \
+    reduction(max                                \
+              : hx, hy, hz, rmax) if (nn >= detail::kParallelMin)
     for (long k = 0; k < nn; ++k) {
       const auto i = static_cast<std::size_t>(k);
       lx = std::min(lx, p.x[i]);
@@ -106,7 +107,7 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   cell_of_.resize(n);
   {
     const auto nn = static_cast<long>(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nn >= detail::kParallelMin)
     for (long k = 0; k < nn; ++k) {
       const auto i = static_cast<std::size_t>(k);
       cell_of_[i] = static_cast<std::uint32_t>(

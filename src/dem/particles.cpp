@@ -1,5 +1,7 @@
 #include "sagmill/dem/particles.hpp"
 
+#include "parallel.hpp"
+
 namespace sagmill::dem {
 namespace {
 
@@ -7,7 +9,7 @@ template <class T>
 void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
   tmp.resize(v.size());
   const auto n = static_cast<long>(v.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= detail::kParallelMin)
   for (long k = 0; k < n; ++k)
     tmp[static_cast<std::size_t>(k)] = v[order[static_cast<std::size_t>(k)]];
   v.swap(tmp);

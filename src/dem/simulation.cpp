@@ -186,7 +186,7 @@ void Simulation::step(std::uint64_t n) {
   for (std::uint64_t k = 0; k < n; ++k) {
     const auto np = static_cast<long>(p_.size());
     // Velocity Verlet, first half: kick with the forces of the current state, drift.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= detail::kParallelMin)
     for (long q = 0; q < np; ++q) {
       const auto i = static_cast<std::size_t>(q);
       const double a = half / p_.mass[i];

@@ -1,6 +1,6 @@
 #pragma once
 // Tangential sub-model: Mindlin's no-slip spring with history and a Coulomb limit, as in
-// LIGGGHTS' tangential_model_history.
+// LIGGGHTS' tangential_model_history and LAMMPS' tangential mindlin.
 #include <cmath>
 
 #include "sagmill/dem/vec3.hpp"
@@ -27,23 +27,23 @@ struct MindlinTangential {
     if (proj2 > 0.0) spring *= std::sqrt(len2 / proj2);
   }
 
-  /// Advances the spring by v_t dt and returns the tangential force on the first body:
-  /// -S_t ξ - γ_t v_t while sticking; on sliding the spring is cut back so that
-  /// |F_t| = μ |F_n| and the damping is dropped (LIGGGHTS' convention).
+  /// Advances the spring by v_t dt and returns the tangential force on the first body,
+  /// F_t = -S_t ξ - γ_t v_t, capped at μ |F_n|. When capped (sliding), the spring is set
+  /// back to the length that, with the dashpot, gives exactly the capped force (LAMMPS'
+  /// convention). Capping the total, not the spring alone as LIGGGHTS does, keeps a fast
+  /// slider from feeling a dashpot force far above Coulomb while its spring builds up.
   static Vec3 force(Vec3& spring, const Vec3& v_t, double dt, double k_t, double gamma_t, double mu,
                     double fn_abs) {
     spring += v_t * dt;
-    Vec3 ft = spring * (-k_t);
+    const Vec3 damping = v_t * gamma_t;
+    Vec3 ft = -(spring * k_t + damping);
     const double limit = mu * fn_abs;
     const double ft2 = norm2(ft);
     if (ft2 > limit * limit) {
-      if (ft2 > 0.0) {
-        ft *= limit / std::sqrt(ft2);
-        spring = ft * (-1.0 / k_t);
-      }
-      return ft;
+      ft *= limit / std::sqrt(ft2);
+      spring = -(ft + damping) * (1.0 / k_t);
     }
-    return ft - v_t * gamma_t;
+    return ft;
   }
 };
 

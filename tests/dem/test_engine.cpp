@@ -1,0 +1,348 @@
+// The engine's machinery: time step rules, instability diagnosis, broad phase,
+// history across reordering, walls and their loads, thread-count independence.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <set>
+
+#include "dem_test_setup.hpp"
+#include "sagmill/dem/simulation.hpp"
+#include "sagmill/dem/time_step.hpp"
+#include "sagmill/dem/walls.hpp"
+#include "sagmill/io/config.hpp"
+#include "sagmill/io/error.hpp"
+
+namespace {
+
+using namespace sagmill::dem;
+using namespace sagmill::dem::test;
+using sagmill::InputError;
+using sagmill::SimulationError;
+
+TEST(TimeStep, RayleighTimeFormula) {
+  // T_R = π R √(ρ/G) / (0.1631 ν + 0.8766) for Table 1 ore, R = 37.5 mm.
+  const double tr = rayleigh_time(0.0375, 2678, 2.3e7, 0.3);
+  EXPECT_NEAR(tr, M_PI * 0.0375 * std::sqrt(2678 / 2.3e7) / (0.1631 * 0.3 + 0.8766), 1e-18);
+  EXPECT_NEAR(tr, 1.3735e-3, 1e-6);
+  EXPECT_THROW(rayleigh_time(0.01, 2678, -1.0, 0.3), InputError);
+}
+
+TEST(TimeStep, DefaultIsTwentyPercentOfSmallestStiffest) {
+  Simulation sim(SimulationSettings{}, table1(pair(0.5, 0.5)));
+  sim.add_particle({{0, 0, 0}, {}, {}, 0.0375, kOre});
+  sim.add_particle({{1, 0, 0}, {}, {}, 0.05, kSteel});
+  sim.add_particle({{2, 0, 0}, {}, {}, 0.02, kOre});
+  sim.initialize();
+  EXPECT_DOUBLE_EQ(sim.rayleigh_time(), rayleigh_time(0.05, 7850, 1e10, 0.3));
+  EXPECT_DOUBLE_EQ(sim.time_step(), 0.2 * sim.rayleigh_time());
+}
+
+TEST(TimeStep, LargerStepIsRefusedWithTheLimitUnlessForced) {
+  SimulationSettings s;
+  s.time_step = 1e-3;
+  Simulation sim(s, table1(pair(0.5, 0.5)));
+  sim.add_particle({{0, 0, 0}, {}, {}, 0.0375, kOre});
+  const double limit = 0.2 * rayleigh_time(0.0375, 2678, 2.3e7, 0.3);
+  try {
+    sim.initialize();
+    FAIL() << "accepted an unstable step";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("stability limit"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(std::to_string(limit).substr(0, 6)), std::string::npos) << msg;
+    EXPECT_NE(msg.find("force_time_step"), std::string::npos) << msg;
+  }
+  s.force_time_step = true;
+  Simulation forced(s, table1(pair(0.5, 0.5)));
+  forced.add_particle({{0, 0, 0}, {}, {}, 0.0375, kOre});
+  EXPECT_NO_THROW(forced.initialize());
+  EXPECT_EQ(forced.time_step(), 1e-3);
+}
+
+TEST(Settings, BadValuesAreRejected) {
+  SimulationSettings s;
+  s.max_overlap_fraction = 0.0;
+  EXPECT_THROW(Simulation sim(s), InputError);
+  s = {};
+  s.rayleigh_fraction = 1.5;
+  EXPECT_THROW(Simulation sim(s), InputError);
+  s = {};
+  s.model.damping = "viscous";
+  EXPECT_THROW(Simulation sim(s), InputError);
+  Simulation sim(SimulationSettings{}, table1(pair(0.5, 0.5)));
+  EXPECT_THROW(sim.add_particle({{0, 0, 0}, {}, {}, -0.01, kOre}), InputError);
+  EXPECT_THROW(sim.add_particle({{0, 0, 0}, {}, {}, 0.01, 7}), InputError);
+}
+
+TEST(Settings, ReadFromConfig) {
+  const auto cfg = sagmill::io::Config::parse(
+      "[dem]\ntime_step_s = 1e-5\nskin_fraction = 0.2\nreorder_every = 3\n"
+      "gravity_m_s2 = [0.0, -9.8, 0.0]\n[dem.model]\nrolling = \"epsd\"\n",
+      "engine.toml");
+  const SimulationSettings s = read_simulation_settings(cfg.root().section("dem"));
+  cfg.reject_unknown_keys();
+  EXPECT_EQ(s.time_step, 1e-5);
+  EXPECT_EQ(s.skin_fraction, 0.2);
+  EXPECT_EQ(s.reorder_every, 3);
+  EXPECT_EQ(s.gravity.y, -9.8);
+  EXPECT_EQ(s.model.rolling, "epsd");
+  const auto bad = sagmill::io::Config::parse("[dem.model]\nrolling = \"sticky\"\n", "b.toml");
+  EXPECT_THROW(read_simulation_settings(bad.root().section("dem")), InputError);
+}
+
+TEST(Instability, RunawayOverlapNamesParticlePlaceAndTime) {
+  SimulationSettings s = no_gravity();
+  s.time_step = 5e-3;  // far beyond the limit
+  s.force_time_step = true;
+  Simulation sim(s, table1(pair(0.5, 0.5)));
+  sim.add_particle({{0, 0, 0}, {}, {}, 0.0375, kOre});
+  sim.add_particle({{0.0751, 0, 0}, {-5.0, 0, 0}, {}, 0.0375, kOre});
+  try {
+    sim.step(50);
+    FAIL() << "no instability reported";
+  } catch (const SimulationError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("particle id 0"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("overlap"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("step "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("time "), std::string::npos) << msg;
+    EXPECT_NE(msg.find(" at ("), std::string::npos) << msg;
+  }
+}
+
+TEST(Instability, NonFiniteStateIsReported) {
+  Simulation sim(no_gravity(), table1(pair(0.5, 0.5)));
+  const auto a = sim.add_particle({{0, 0, 0}, {}, {}, 0.0375, kOre});
+  sim.add_particle({{1, 0, 0}, {}, {}, 0.0375, kOre});
+  sim.step(1);
+  sim.set_particle_state(a, {0, 0, 0}, {std::nan(""), 0, 0}, {});
+  try {
+    sim.step(1);
+    FAIL() << "NaN not reported";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("particle id 0"), std::string::npos) << e.what();
+  } catch (const std::exception& e) {
+    FAIL() << "wrong error type: " << e.what();
+  }
+}
+
+// Every pair within r_i + r_j + skin listed exactly once, at the smaller stable id.
+TEST(NeighborList, MatchesBruteForce) {
+  ParticleData p;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::uint64_t i = 0; i < 3000; ++i) {
+    p.push_back({u(rng), u(rng) * 0.5, u(rng) * 2.0}, {}, {}, 0.01 + 0.02 * u(rng), 1.0, 1.0, 0, i);
+  }
+  NeighborList nl;
+  std::vector<std::uint32_t> order;
+  const double skin = 0.005;
+  for (const bool reorder : {false, true}) {
+    nl.build(p, skin, reorder, order);
+    EXPECT_EQ(order.empty(), !reorder);
+    std::set<std::pair<std::uint64_t, std::uint64_t>> listed, expected;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      std::uint64_t last = 0;
+      for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
+        const auto j = nl.neighbors[s];
+        EXPECT_GT(p.id[j], p.id[i]);
+        if (s > nl.offsets[i]) {
+          EXPECT_GT(p.id[j], last);  // sorted by partner id
+        }
+        last = p.id[j];
+        listed.insert({p.id[i], p.id[j]});
+      }
+      for (auto k = nl.partner_offsets[i]; k < nl.partner_offsets[i + 1]; ++k) {
+        EXPECT_EQ(nl.neighbors[nl.partner_slots[k]], i);
+      }
+      for (std::size_t j = 0; j < p.size(); ++j) {
+        const double cut = p.radius[i] + p.radius[j] + skin;
+        if (p.id[j] > p.id[i] && norm2(p.position(i) - p.position(j)) < cut * cut) {
+          expected.insert({p.id[i], p.id[j]});
+        }
+      }
+    }
+    EXPECT_EQ(listed, expected);
+    EXPECT_GT(expected.size(), 1000u);
+  }
+}
+
+// Histories keyed by stable ids survive a rebuild with reordering.
+TEST(NeighborList, HistoryFollowsStableIdsAcrossReorder) {
+  ParticleData p;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::uint64_t i = 0; i < 2000; ++i) {
+    p.push_back({u(rng), u(rng), u(rng)}, {}, {}, 0.02, 1.0, 1.0, 0, i);
+  }
+  NeighborList nl;
+  std::vector<std::uint32_t> order;
+  nl.build(p, 0.01, false, order);
+  auto tag = [](std::uint64_t a, std::uint64_t b) { return static_cast<double>(a * 10007 + b); };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
+      nl.history[s].shear[0] = tag(p.id[i], p.id[nl.neighbors[s]]);
+      nl.history[s].roll[2] = -1.0;
+    }
+  }
+  const std::size_t pairs = nl.pair_count();
+  nl.build(p, 0.01, true, order);
+  ASSERT_EQ(nl.pair_count(), pairs);
+  bool moved = false;
+  for (std::size_t k = 0; k < order.size(); ++k)
+    moved |= order[k] != k;
+  EXPECT_TRUE(moved);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
+      EXPECT_EQ(nl.history[s].shear[0], tag(p.id[i], p.id[nl.neighbors[s]]));
+      EXPECT_EQ(nl.history[s].roll[2], -1.0);
+    }
+  }
+}
+
+// A sheared, sticking pair: its tangential force is the same with and without
+// reordering and rebuilding at every step, and it is not zero (history was kept).
+TEST(Simulation, TangentialHistorySurvivesRebuildAndReorder) {
+  auto run = [](bool churn) {
+    SimulationSettings s = no_gravity();
+    s.reorder_every = churn ? 1 : 0;
+    Simulation sim(s, table1(pair(0.5, 0.8)));
+    sim.add_particle({{0.0, 0, 0}, {}, {}, 0.0375, kOre});
+    sim.add_particle({{0.0748, 0, 0}, {0, 0.002, 0}, {}, 0.0375, kOre});
+    sim.add_particle({{5.0, 0, 0}, {}, {}, 0.0375, kOre});
+    // Four steps: a fifth of the tangential oscillation period, so the spring is loaded.
+    for (int k = 0; k < 4; ++k) {
+      if (churn) sim.request_rebuild();
+      sim.step();
+      EXPECT_EQ(sim.pair_contact_count(), 1u);
+    }
+    EXPECT_EQ(sim.neighbor_rebuilds() > 3, churn);
+    return sim.particles().force(sim.index_of(1)).y;
+  };
+  const double steady = run(false), churned = run(true);
+  EXPECT_LT(steady, 0.0);  // the spring holds the sheared sphere back
+  EXPECT_EQ(steady, churned);
+}
+
+TEST(Walls, RestingSphereLoadsThePlaneWithItsWeight) {
+  Simulation sim(SimulationSettings{}, table1(pair(0.3, 0.5)));
+  const double r = 0.05;
+  sim.add_particle({{0.3, r, -0.2}, {}, {}, r, kSteel});
+  sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 1, 0}, kLiner));
+  sim.initialize();
+  sim.step(static_cast<std::uint64_t>(0.5 / sim.time_step()) + 1);
+  const double m = sim.particles().mass[0];
+  const WallLoad& l = sim.wall_load(0);
+  EXPECT_EQ(l.contacts, 1u);
+  EXPECT_NEAR(l.force.y / (-m * 9.81), 1.0, 1e-3);
+  EXPECT_NEAR(l.torque.z / (0.3 * l.force.y), 1.0, 1e-3);  // r × F about the origin
+  EXPECT_NEAR(l.torque.x / (0.2 * l.force.y), 1.0, 1e-3);
+  EXPECT_EQ(l.power, 0.0);
+}
+
+TEST(Walls, CylinderInnerSideAndRotation) {
+  CylinderWall c(1.0, 0, -0.5, 0.5);
+  c.set_angular_velocity_function([](double t) { return 2.0 * t; });
+  c.set_time(0.75);
+  EXPECT_EQ(c.angular_velocity(), 1.5);
+  std::vector<WallContact> out;
+  c.find_contacts(0, {0.0, -0.97, 0.0}, 0.05, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NEAR(out[0].overlap, 0.02, 1e-12);
+  EXPECT_NEAR(out[0].normal.y, 1.0, 1e-15);  // toward the axis
+  EXPECT_NEAR(out[0].point.y, -1.0, 1e-15);
+  EXPECT_NEAR(out[0].wall_velocity.x, 1.5, 1e-15);  // ω ẑ × r at the bottom: +x
+  out.clear();
+  c.find_contacts(0, {0.0, -0.97, 0.7}, 0.05, out);  // beyond the shell's end
+  c.find_contacts(0, {0.0, 0.5, 0.0}, 0.05, out);    // well inside
+  EXPECT_TRUE(out.empty());
+}
+
+// A drum turning counter-clockwise drags a resting charge up its rising (+x) side:
+// the wall does positive work and the drive torque (minus the wall's) is positive.
+TEST(Walls, RotatingDrumDrawsPower) {
+  SimulationSettings s;
+  Simulation sim(s, table1(pair(0.5, 0.5, 0.05)));
+  auto drum = std::make_unique<CylinderWall>(0.5, kLiner, -0.05, 0.05);
+  CylinderWall* cyl = drum.get();
+  sim.add_wall(std::move(drum));
+  sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, -0.05}, Vec3{0, 0, 1}, kLiner));
+  sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0.05}, Vec3{0, 0, -1}, kLiner));
+  for (int k = 0; k < 8; ++k) {
+    const double a = -M_PI / 2 + (k - 3.5) * 0.2;
+    sim.add_particle({{0.45 * std::cos(a), 0.45 * std::sin(a), 0}, {}, {}, 0.0375, kOre});
+  }
+  double seen_t = -1.0;
+  sim.set_pre_force_hook([&](Simulation&, double t) {
+    seen_t = t;
+    cyl->set_angular_velocity(t < 0.2 ? 0.0 : 3.0);
+  });
+  sim.initialize();
+  sim.step(static_cast<std::uint64_t>(0.6 / sim.time_step()));
+  EXPECT_DOUBLE_EQ(seen_t, sim.time());
+  EXPECT_GT(sim.wall_load(0).power, 0.0);
+  EXPECT_LT(sim.wall_load(0).torque.z, 0.0);
+  EXPECT_GT(sim.wall_load(0).contacts, 0u);
+}
+
+// Same input, 1 and 2 threads: every byte of the state equal.
+TEST(Determinism, BitIdenticalForOneAndTwoThreads) {
+  auto run = [](int threads, const std::string& rolling) {
+    omp_set_num_threads(threads);
+    SimulationSettings s;
+    s.model.rolling = rolling;
+    s.reorder_every = 2;
+    auto sim = std::make_unique<Simulation>(s, table1(pair(0.5, 0.5, 0.05)));
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int i = 0; i < 12; ++i) {
+      for (int j = 0; j < 12; ++j) {
+        for (int k = 0; k < 12; ++k) {
+          sim->add_particle({{0.062 * (i - 5.5), 0.062 * (j - 5.5), 0.062 * (k - 5.5)},
+                             {u(rng), u(rng), u(rng)},
+                             {},
+                             0.03 + 0.002 * u(rng),
+                             k % 5 == 0 ? kSteel : kOre});
+        }
+      }
+    }
+    sim->add_wall(
+        std::make_unique<BoxWall>(Vec3{-0.375, -0.375, -0.375}, Vec3{0.375, 1.0, 0.375}, kLiner));
+    sim->add_wall(std::make_unique<CylinderWall>(0.514, kLiner));
+    sim->step(300);
+    EXPECT_GT(sim->neighbor_rebuilds(), 2u);
+    EXPECT_GT(sim->reorders(), 1u);
+    return sim;
+  };
+  for (const char* rolling : {"cdt", "epsd"}) {
+    const auto one = run(1, rolling);
+    const auto two = run(2, rolling);
+    omp_set_num_threads(omp_get_num_procs());
+    const ParticleData &a = one->particles(), &b = two->particles();
+    ASSERT_EQ(a.size(), b.size());
+    const std::size_t bytes = a.size() * sizeof(double);
+    for (const auto& [va, vb] : {std::pair{&a.x, &b.x},
+                                 {&a.y, &b.y},
+                                 {&a.z, &b.z},
+                                 {&a.vx, &b.vx},
+                                 {&a.vy, &b.vy},
+                                 {&a.vz, &b.vz},
+                                 {&a.wx, &b.wx},
+                                 {&a.wy, &b.wy},
+                                 {&a.wz, &b.wz}}) {
+      EXPECT_EQ(std::memcmp(va->data(), vb->data(), bytes), 0) << rolling;
+    }
+    EXPECT_EQ(std::memcmp(a.id.data(), b.id.data(), a.size() * sizeof(std::uint64_t)), 0);
+    EXPECT_EQ(std::memcmp(&one->wall_load(0), &two->wall_load(0), sizeof(WallLoad)), 0);
+    EXPECT_EQ(one->kinetic_energy(), two->kinetic_energy());
+    EXPECT_GT(one->contact_count(), 1000u);
+  }
+}
+
+}  // namespace
