@@ -8,7 +8,7 @@
 
 namespace sagmill::dem::detail {
 
-constexpr std::size_t kChunk = 1024;
+constexpr std::size_t kChunk = 256;
 // Below this many particles a loop runs on one thread: waking a team costs more than
 // the work, and much more on a loaded machine.
 constexpr long kParallelMin = 2048;

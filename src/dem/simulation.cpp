@@ -146,7 +146,7 @@ void Simulation::initialize() {
   while (scratch_.size() < threads)
     scratch_.push_back(std::make_unique<Scratch>());
   rebuild(settings_.reorder_every > 0);
-  compute_forces(0.0, 0.0);
+  compute_forces(0.0, 0.0, false);
   initialized_ = true;
 }
 
@@ -183,43 +183,56 @@ void Simulation::step(std::uint64_t n) {
   if (!initialized_) initialize();
   const double half = 0.5 * dt_;
   const double limit2 = 0.25 * skin_ * skin_;
+  bool drifted = false;
   for (std::uint64_t k = 0; k < n; ++k) {
-    const auto np = static_cast<long>(p_.size());
-    // Velocity Verlet, first half: kick with the forces of the current state, drift.
+    double moved2 = 0.0;
+    if (drifted) {
+      // The previous step's force pass already kicked and drifted (one parallel region
+      // and barrier fewer per step).
+      for (const double d : chunk_moved2_)
+        moved2 = std::max(moved2, d);
+    } else {
+      const auto np = static_cast<long>(p_.size());
+      // Velocity Verlet, first half: kick with the forces of the current state, drift.
 #pragma omp parallel for schedule(static) if (np >= detail::kParallelMin)
-    for (long q = 0; q < np; ++q) {
-      const auto i = static_cast<std::size_t>(q);
-      const double a = half / p_.mass[i];
-      const double b = half / p_.inertia[i];
-      p_.vx[i] += a * p_.fx[i];
-      p_.vy[i] += a * p_.fy[i];
-      p_.vz[i] += a * p_.fz[i];
-      p_.wx[i] += b * p_.tx[i];
-      p_.wy[i] += b * p_.ty[i];
-      p_.wz[i] += b * p_.tz[i];
-      p_.x[i] += dt_ * p_.vx[i];
-      p_.y[i] += dt_ * p_.vy[i];
-      p_.z[i] += dt_ * p_.vz[i];
+      for (long q = 0; q < np; ++q) {
+        const auto i = static_cast<std::size_t>(q);
+        const double a = half / p_.mass[i];
+        const double b = half / p_.inertia[i];
+        p_.vx[i] += a * p_.fx[i];
+        p_.vy[i] += a * p_.fy[i];
+        p_.vz[i] += a * p_.fz[i];
+        p_.wx[i] += b * p_.tx[i];
+        p_.wy[i] += b * p_.ty[i];
+        p_.wz[i] += b * p_.tz[i];
+        p_.x[i] += dt_ * p_.vx[i];
+        p_.y[i] += dt_ * p_.vy[i];
+        p_.z[i] += dt_ * p_.vz[i];
+      }
+      moved2 = nl_.max_displacement2(p_);
     }
     time_ += dt_;
     ++step_;
     if (hook_) hook_(*this, time_);
     for (auto& w : walls_)
       w->set_time(time_);
-    if (rebuild_requested_ || nl_.max_displacement2(p_) > limit2) {
+    if (rebuild_requested_ || moved2 > limit2) {
       const bool reorder =
           settings_.reorder_every > 0 && rebuilds_since_reorder_ >= settings_.reorder_every;
       rebuild(reorder);
     }
-    // Second half: forces of the new state, kick.
-    compute_forces(dt_, half);
+    // Second half: forces of the new state, kick; unless this is the last step, also the
+    // next step's first kick and drift, so that step() always returns a synchronised state.
+    drifted = k + 1 < n;
+    compute_forces(dt_, half, drifted);
   }
 }
 
-void Simulation::compute_forces(double dt_history, double kick) {
+void Simulation::compute_forces(double dt_history, double kick, bool drift) {
   const std::size_t chunks = chunk_count(p_.size());
   faults_.assign(chunks, Fault{});
   chunk_contacts_.assign(chunks, 0);
+  chunk_moved2_.assign(chunks, 0.0);
   wall_count_.resize(p_.size());
   if (wall_chunk_out_.size() < chunks) wall_chunk_out_.resize(chunks);
   wall_material_.resize(walls_.size());
@@ -229,17 +242,17 @@ void Simulation::compute_forces(double dt_history, double kick) {
     case RollingKind::none:
       pair_forces<RollingKind::none>(dt_history);
       check_faults();
-      gather_forces<RollingKind::none>(dt_history, kick);
+      gather_forces<RollingKind::none>(dt_history, kick, drift);
       break;
     case RollingKind::cdt:
       pair_forces<RollingKind::cdt>(dt_history);
       check_faults();
-      gather_forces<RollingKind::cdt>(dt_history, kick);
+      gather_forces<RollingKind::cdt>(dt_history, kick, drift);
       break;
     case RollingKind::epsd:
       pair_forces<RollingKind::epsd>(dt_history);
       check_faults();
-      gather_forces<RollingKind::epsd>(dt_history, kick);
+      gather_forces<RollingKind::epsd>(dt_history, kick, drift);
       break;
   }
   finish_wall_entries();
@@ -344,7 +357,7 @@ void Simulation::pair_forces(double dt) {
 }
 
 template <RollingKind kRolling>
-void Simulation::gather_forces(double dt, double kick) {
+void Simulation::gather_forces(double dt, double kick, bool drift) {
   const PairCoefficients* table = model_.table();
   const std::size_t nm = model_.material_count();
   const double max_ov = settings_.max_overlap_fraction;
@@ -354,8 +367,10 @@ void Simulation::gather_forces(double dt, double kick) {
   const std::uint8_t* touching = nl_.touching.data();
   const PairReaction* reaction = nl_.reaction.data();
   const std::size_t nwalls = walls_.size();
+  const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
 
   for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    double moved2 = 0.0;
     Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     auto& out = wall_chunk_out_[chunk];
     out.clear();
@@ -429,7 +444,16 @@ void Simulation::gather_forces(double dt, double kick) {
                               " has a non-finite state (velocity " + fmt(p_.velocity(i)) +
                               " m/s, angular velocity " + fmt(p_.angular_velocity(i)) + " rad/s)";
       }
+      if (drift) {
+        const double a = kick / mi, b = kick / p_.inertia[i];
+        p_.vx[i] += a * f.x, p_.vy[i] += a * f.y, p_.vz[i] += a * f.z;
+        p_.wx[i] += b * t.x, p_.wy[i] += b * t.y, p_.wz[i] += b * t.z;
+        p_.x[i] += dt_ * p_.vx[i], p_.y[i] += dt_ * p_.vy[i], p_.z[i] += dt_ * p_.vz[i];
+        const double dx = p_.x[i] - x0[i], dy = p_.y[i] - y0[i], dz = p_.z[i] - z0[i];
+        moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
+      }
     }
+    chunk_moved2_[chunk] = moved2;
   });
 }
 

@@ -37,6 +37,11 @@ class NeighborList {
   /// Largest squared displacement since the last build.
   double max_displacement2(const ParticleData& p) const;
 
+  /// Positions at the last build (for the displacement test).
+  const double* reference_x() const { return x0_.data(); }
+  const double* reference_y() const { return y0_.data(); }
+  const double* reference_z() const { return z0_.data(); }
+
   std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::size_t pair_count() const { return neighbors.size(); }
   std::size_t bytes() const;

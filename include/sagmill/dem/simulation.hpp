@@ -146,11 +146,11 @@ class Simulation {
   struct Scratch;
 
   void rebuild(bool reorder);
-  void compute_forces(double dt_history, double kick);
+  void compute_forces(double dt_history, double kick, bool drift);
   template <RollingKind kRolling>
   void pair_forces(double dt_history);
   template <RollingKind kRolling>
-  void gather_forces(double dt_history, double kick);
+  void gather_forces(double dt_history, double kick, bool drift);
   void finish_wall_entries();
   void check_faults();
   std::string where_when(std::size_t i) const;
@@ -176,6 +176,7 @@ class Simulation {
   std::vector<int> wall_material_;
   std::vector<Fault> faults_;  // per chunk: the first fault found in it
   std::vector<std::size_t> chunk_contacts_;
+  std::vector<double> chunk_moved2_;  // per chunk: largest squared move since the build
 
   bool initialized_ = false;
   bool rebuild_requested_ = false;
