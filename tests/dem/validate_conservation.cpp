@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <random>
 
@@ -59,6 +60,8 @@ TEST(EnergyConservation, ElasticFrictionlessGasInClosedBox) {
   EXPECT_EQ(sim.step_count(), 10000u);
   EXPECT_GT(contacts_seen, 100u);  // the gas does collide
   EXPECT_GT(sim.rotational_kinetic_energy(), 0.0);
+  std::printf("[measured] energy: worst relative error %.3e over 1e4 steps, %zu contacts seen\n",
+              worst, contacts_seen);
   EXPECT_LT(worst, 1e-4) << "E0 = " << e0 << " J";
   RecordProperty("max_relative_energy_error", std::to_string(worst));
 }
@@ -77,6 +80,8 @@ TEST(MomentumConservation, FreeClusterWithFrictionDampingAndRolling) {
     sim.step(2000);
     EXPECT_GT(sim.neighbor_rebuilds(), 1u);
     const Vec3 p1 = sim.linear_momentum();
+    std::printf("[measured] momentum (%s): |dP| / sum(m|v|) = %.3e after 2000 steps\n", rolling,
+                norm(p1 - p0) / scale);
     EXPECT_LT(norm(p1 - p0) / scale, 1e-13) << "rolling " << rolling;
   }
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "dem_test_setup.hpp"
@@ -58,13 +59,15 @@ Impact impact(const Body& a, const Body* b, double e, double v, double dt_fracti
   SimulationSettings s = no_gravity();
   s.time_step = dt_fraction_of_tc * tc;
   Simulation sim(s, t);
-  const double gap = 1e-4;
+  const double initial_gap = 1e-4;
   std::uint64_t ia, ib = 0;
   if (b) {
-    ia = sim.add_particle({{-a.radius - gap, 0, 0}, {0.5 * v, 0, 0}, {}, a.radius, a.material});
-    ib = sim.add_particle({{b->radius + gap, 0, 0}, {-0.5 * v, 0, 0}, {}, b->radius, b->material});
+    ia = sim.add_particle(
+        {{-a.radius - initial_gap, 0, 0}, {0.5 * v, 0, 0}, {}, a.radius, a.material});
+    ib = sim.add_particle(
+        {{b->radius + initial_gap, 0, 0}, {-0.5 * v, 0, 0}, {}, b->radius, b->material});
   } else {
-    ia = sim.add_particle({{a.radius + gap, 0, 0}, {-v, 0, 0}, {}, a.radius, a.material});
+    ia = sim.add_particle({{a.radius + initial_gap, 0, 0}, {-v, 0, 0}, {}, a.radius, a.material});
     sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{1, 0, 0}, kLiner));
   }
   sim.initialize();
@@ -74,20 +77,26 @@ Impact impact(const Body& a, const Body* b, double e, double v, double dt_fracti
     return b ? va - p.vx[sim.index_of(ib)] : va;
   };
   const double v0 = relative_velocity();
-  std::uint64_t in_contact = 0;
-  bool started = false;
-  for (int k = 0; k < 1000000; ++k) {
+  // Surface gap; contact start and end are located by linear interpolation of its zero
+  // crossings between steps, so the duration is resolved far below one step.
+  auto gap = [&] {
+    const auto& p = sim.particles();
+    const double xa = p.x[sim.index_of(ia)];
+    return b ? p.x[sim.index_of(ib)] - xa - a.radius - b->radius : xa - a.radius;
+  };
+  double g_prev = gap(), t_start = -1.0, t_end = -1.0;
+  for (int k = 0; k < 1000000 && t_end < 0.0; ++k) {
+    const double t_prev = sim.time();
     sim.step();
-    if (sim.contact_count() > 0) {
-      started = true;
-      ++in_contact;
-    } else if (started) {
-      break;
-    }
+    const double g = gap();
+    const double crossing = t_prev + sim.time_step() * g_prev / (g_prev - g);
+    if (g_prev > 0.0 && g <= 0.0) t_start = crossing;
+    if (g_prev <= 0.0 && g > 0.0) t_end = crossing;
+    g_prev = g;
   }
-  // The force is evaluated at step ends, so n steps with a contact span n dt give or
-  // take one step: take the midpoint estimate.
-  return {static_cast<double>(in_contact) * sim.time_step(), -relative_velocity() / v0};
+  sim.step(2);  // the last contact force is applied in the half kick after separation
+  EXPECT_EQ(sim.contact_count(), 0u);
+  return {t_end - t_start, -relative_velocity() / v0};
 }
 
 TEST(HertzImpact, ContactDurationWithinOnePercentOfTheory) {
@@ -104,7 +113,11 @@ TEST(HertzImpact, ContactDurationWithinOnePercentOfTheory) {
     const double tc =
         hertz_contact_time(ma * mb / (ma + mb), c.a.radius * c.b.radius / (c.a.radius + c.b.radius),
                            effective_modulus(t, c.a.material, c.b.material), c.v);
-    const Impact r = impact(c.a, &c.b, 1.0, c.v, 1e-3);
+    const Impact r = impact(c.a, &c.b, 1.0, c.v, 2e-3);
+    std::printf(
+        "[measured] contact duration %d-%d v=%.1f: %.4f ms, theory %.4f ms, error %+.4f %%\n",
+        c.a.material, c.b.material, c.v, 1e3 * r.duration, 1e3 * tc,
+        100.0 * (r.duration / tc - 1.0));
     EXPECT_NEAR(r.duration / tc, 1.0, 0.01) << "materials " << c.a.material << "-" << c.b.material;
     EXPECT_NEAR(r.restitution, 1.0, 1e-3);
     // The classic textbook constant 2.87 (m*²/(R* E*² v))^{1/5} is the same law.
@@ -122,7 +135,9 @@ TEST(HertzImpact, SphereWallContactDurationWithinOnePercent) {
   const Body ore{0.0375, kOre};
   const double tc =
       hertz_contact_time(mass_of(t, ore), ore.radius, effective_modulus(t, kOre, kLiner), 2.0);
-  const Impact r = impact(ore, nullptr, 1.0, 2.0, 1e-3);
+  const Impact r = impact(ore, nullptr, 1.0, 2.0, 2e-3);
+  std::printf("[measured] contact duration ore-wall: error %+.4f %%\n",
+              100.0 * (r.duration / tc - 1.0));
   EXPECT_NEAR(r.duration / tc, 1.0, 0.01);
 }
 
@@ -131,6 +146,13 @@ TEST(Restitution, RecoveredWithinOnePercentSphereSphere) {
   for (const double e : {0.1, 0.5, 0.9}) {
     for (const double v : {0.5, 4.0}) {
       const Impact oo = impact(ore, &small_ore, e, v, 2e-3);
+      const Impact os0 = impact(ore, &steel, e, v, 2e-3);
+      const Impact ss0 = impact(steel, &steel, e, v, 2e-3);
+      std::printf(
+          "[measured] restitution e=%.1f v=%.1f: ore-ore %+.3f %%, ore-steel %+.3f %%, "
+          "steel-steel %+.3f %%\n",
+          e, v, 100.0 * (oo.restitution / e - 1.0), 100.0 * (os0.restitution / e - 1.0),
+          100.0 * (ss0.restitution / e - 1.0));
       EXPECT_NEAR(oo.restitution / e, 1.0, 0.01) << "ore-ore e=" << e << " v=" << v;
       const Impact os = impact(ore, &steel, e, v, 2e-3);
       EXPECT_NEAR(os.restitution / e, 1.0, 0.01) << "ore-steel e=" << e << " v=" << v;
@@ -144,6 +166,8 @@ TEST(Restitution, RecoveredWithinOnePercentSphereWall) {
   for (const double e : {0.1, 0.5, 0.9}) {
     for (const Body b : {Body{0.0375, kOre}, Body{0.05, kSteel}}) {
       const Impact r = impact(b, nullptr, e, 2.0, 2e-3);
+      std::printf("[measured] restitution wall material %d e=%.1f: %+.3f %%\n", b.material, e,
+                  100.0 * (r.restitution / e - 1.0));
       EXPECT_NEAR(r.restitution / e, 1.0, 0.01) << "material " << b.material << " e=" << e;
     }
   }
@@ -163,6 +187,7 @@ TEST(Restitution, HoldsAtTheDefaultTimeStep) {
   ASSERT_EQ(sim.contact_count(), 0u);
   const auto& p = sim.particles();
   const double e = (p.vx[sim.index_of(b)] - p.vx[sim.index_of(a)]) / 2.0;
+  std::printf("[measured] restitution at the default step: %.4f for e = 0.5\n", e);
   EXPECT_NEAR(e, 0.5, 0.015);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "dem_test_setup.hpp"
@@ -52,6 +53,8 @@ TEST(SlidingSphere, ReachesPureRollingAtFiveSevenths) {
     c.sim->step(steps);
     const auto& p = c.sim->particles();
     const std::size_t i = c.sim->index_of(c.id);
+    std::printf("[measured] 5/7 rule mu=%.1f: v/v0 = %.5f, error %+.3f %%\n", mu, p.vx[i] / v0,
+                100.0 * (p.vx[i] / (5.0 / 7.0 * v0) - 1.0));
     EXPECT_NEAR(p.vx[i] / (5.0 / 7.0 * v0), 1.0, 0.01) << "mu=" << mu;
     // Rolling: contact point at rest, v = -ω_z R.
     EXPECT_NEAR(-p.wz[i] * c.radius / p.vx[i], 1.0, 0.01);
@@ -75,6 +78,8 @@ TEST(RollingResistance, ConstantTorqueStopsWhereTheorySays) {
     if (c.sim->particles().vx[i] <= 0.0) stop_x = c.sim->particles().x[i];
   }
   ASSERT_GT(stop_x, 0.0) << "never stopped";
+  std::printf("[measured] CDT stop: %.4f m, theory %.4f m, error %+.3f %%\n", stop_x, s_theory,
+              100.0 * (stop_x / s_theory - 1.0));
   EXPECT_NEAR(stop_x / s_theory, 1.0, 0.01);
   // And it stays there (CDT chatters about zero spin, but does not creep).
   c.sim->step(static_cast<std::uint64_t>(0.5 / c.sim->time_step()));
@@ -88,6 +93,8 @@ TEST(RollingResistance, EpsdStopsARollingSphereAndHoldsIt) {
   c.sim->step(static_cast<std::uint64_t>(2.0 / c.sim->time_step()));
   const std::size_t i = c.sim->index_of(c.id);
   // Fully mobilised most of the way, so the distance is close to the CDT one.
+  std::printf("[measured] EPSD stop: %.4f m (CDT theory %.4f m)\n", c.sim->particles().x[i],
+              s_theory);
   EXPECT_NEAR(c.sim->particles().x[i] / s_theory, 1.0, 0.03);
   EXPECT_LT(std::fabs(c.sim->particles().vx[i]), 1e-3);
   EXPECT_LT(std::fabs(c.sim->particles().wz[i]), 1e-2);
