@@ -11,12 +11,28 @@ namespace sagmill::dem {
 
 using detail::for_each_chunk;
 
+namespace {
+
+// Spreads the low 21 bits of v so that two zero bits follow each (for 3-D Morton codes).
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+}  // namespace
+
 void NeighborList::clear() {
   offsets.assign(1, 0);
   neighbors.clear();
   history.clear();
   touching.clear();
   reaction.clear();
+  reaction_index.clear();
   partner_offsets.assign(1, 0);
   partner_slots.clear();
   x0_.clear();
@@ -131,15 +147,32 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
 
   const bool permuted = reorder;
   if (permuted) {
+    // Z-order (Morton) of the cells: neighbours in every direction land close in memory.
+    // Row-major order would put the x-neighbours a whole y-z slab apart, which at 1e5+
+    // particles no longer fits in L2. O(N log N), but only every few rebuilds.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const long c = static_cast<long>(cell_of_[i]);
+      const auto cz = static_cast<std::uint64_t>(c % dims[2]);
+      const auto cy = static_cast<std::uint64_t>((c / dims[2]) % dims[1]);
+      const auto cx = static_cast<std::uint64_t>(c / (dims[2] * dims[1]));
+      keyed[i] = {(spread_bits(cx) << 2) | (spread_bits(cy) << 1) | spread_bits(cz),
+                  static_cast<std::uint32_t>(i)};
+    }
+    std::sort(keyed.begin(), keyed.end());
     old_ids_ = p.id;
-    order = cell_items_;
+    order.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+      order[k] = keyed[k].second;
     p.permute(order);
     std::vector<std::uint32_t> cells(n);
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = 0; k < n; ++k)
       cells[k] = cell_of_[order[k]];
-      cell_items_[k] = static_cast<std::uint32_t>(k);
-    }
     cell_of_.swap(cells);
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    }
   }
   const std::vector<std::uint64_t>& old_ids = permuted ? old_ids_ : p.id;
 
@@ -205,7 +238,6 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   neighbors.resize(slots);
   history.resize(slots);
   touching.resize(slots);
-  reaction.resize(slots);
   for_each_chunk(n, [&](std::size_t chunk, std::size_t begin, std::size_t) {
     const ChunkOut& out = chunks_[chunk];
     const std::size_t at = offsets[begin];
@@ -227,6 +259,10 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
       partner_slots[fill[neighbors[s]]++] = static_cast<std::uint32_t>(s);
     }
   }
+  reaction_index.resize(slots);
+  for (std::size_t k = 0; k < slots; ++k)
+    reaction_index[partner_slots[k]] = static_cast<std::uint32_t>(k);
+  reaction.assign(slots, PairReaction{});
 
   x0_ = p.x;
   y0_ = p.y;
@@ -236,10 +272,10 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
 std::size_t NeighborList::bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t b = cap(offsets) + cap(neighbors) + cap(history) + cap(touching) + cap(reaction) +
-                  cap(partner_offsets) + cap(partner_slots) + cap(x0_) + cap(y0_) + cap(z0_) +
-                  cap(cell_of_) + cap(cell_start_) + cap(cell_items_) + cap(count_) +
-                  cap(old_offsets_) + cap(old_neighbors_) + cap(old_history_) + cap(old_touching_) +
-                  cap(old_ids_);
+                  cap(reaction_index) + cap(partner_offsets) + cap(partner_slots) + cap(x0_) +
+                  cap(y0_) + cap(z0_) + cap(cell_of_) + cap(cell_start_) + cap(cell_items_) +
+                  cap(count_) + cap(old_offsets_) + cap(old_neighbors_) + cap(old_history_) +
+                  cap(old_touching_) + cap(old_ids_);
   for (const auto& c : chunks_) {
     b += cap(c.nbr) + cap(c.hist) + cap(c.touch) + cap(c.candidates);
   }

@@ -145,6 +145,7 @@ void Simulation::initialize() {
   const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
   while (scratch_.size() < threads)
     scratch_.push_back(std::make_unique<Scratch>());
+  pack_all();
   rebuild(settings_.reorder_every > 0);
   compute_forces(0.0, 0.0, false);
   initialized_ = true;
@@ -171,12 +172,22 @@ void Simulation::rebuild(bool reorder) {
     ++reorders_;
     rebuilds_since_reorder_ = 0;
   }
+  if (!order_.empty() || kpos_.size() != p_.size()) pack_all();
   for (auto& w : walls_) {
     w->rebuild(p_.size(), p_.x.data(), p_.y.data(), p_.z.data(), p_.radius.data(), skin_);
   }
   ++rebuilds_;
   ++rebuilds_since_reorder_;
   rebuild_requested_ = false;
+}
+
+void Simulation::pack_all() {
+  kpos_.resize(p_.size());
+  kdyn_.resize(p_.size());
+  const auto n = static_cast<long>(p_.size());
+#pragma omp parallel for schedule(static) if (n >= detail::kParallelMin)
+  for (long q = 0; q < n; ++q)
+    pack(static_cast<std::size_t>(q));
 }
 
 void Simulation::step(std::uint64_t n) {
@@ -208,6 +219,7 @@ void Simulation::step(std::uint64_t n) {
         p_.x[i] += dt_ * p_.vx[i];
         p_.y[i] += dt_ * p_.vy[i];
         p_.z[i] += dt_ * p_.vz[i];
+        pack(i);
       }
       moved2 = nl_.max_displacement2(p_);
     }
@@ -292,10 +304,9 @@ void Simulation::pair_forces(double dt) {
   ContactHistory* hist = nl_.history.data();
   std::uint8_t* touching = nl_.touching.data();
   PairReaction* reaction = nl_.reaction.data();
-  const double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
-  const double *vx = p_.vx.data(), *vy = p_.vy.data(), *vz = p_.vz.data();
-  const double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
-  const double *rad = p_.radius.data(), *mass = p_.mass.data(), *inertia = p_.inertia.data();
+  const std::uint32_t* reaction_index = nl_.reaction_index.data();
+  const KernelPos* pos = kpos_.data();
+  const KernelDyn* dyn = kdyn_.data();
   const std::int32_t* mat = p_.material.data();
   double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
   double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
@@ -303,19 +314,23 @@ void Simulation::pair_forces(double dt) {
   for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     std::size_t contacts = 0;
     for (std::size_t i = begin; i < end; ++i) {
-      const Vec3 xi{x[i], y[i], z[i]}, vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
-      const double ri = rad[i], mi = mass[i];
+      const KernelPos pi = pos[i];
+      const KernelDyn di = dyn[i];
+      const Vec3 xi{pi.x, pi.y, pi.z}, vi{di.vx, di.vy, di.vz}, wi{di.wx, di.wy, di.wz};
+      const double ri = pi.r, mi = di.m;
       const PairCoefficients* row = table + static_cast<std::size_t>(mat[i]) * nm;
       Vec3 f{}, t{};
       for (std::uint32_t s = off[i]; s < off[i + 1]; ++s) {
         const std::uint32_t j = nbr[s];
-        const Vec3 d{xi.x - x[j], xi.y - y[j], xi.z - z[j]};
-        const double rj = rad[j];
+        const KernelPos& pj = pos[j];
+        const Vec3 d{xi.x - pj.x, xi.y - pj.y, xi.z - pj.z};
+        const double rj = pj.r;
         const double cut = ri + rj;
         const double r2 = norm2(d);
         if (r2 >= cut * cut) {
           if (touching[s]) {
             hist[s] = ContactHistory{};
+            reaction[reaction_index[s]] = PairReaction{};
             touching[s] = 0;
           }
           continue;
@@ -328,16 +343,17 @@ void Simulation::pair_forces(double dt) {
           faults_[chunk].what = overlap_fault(i, "particle id " + std::to_string(p_.id[j]),
                                               k.overlap, std::min(ri, rj));
         }
-        const double mj = mass[j];
+        const KernelDyn& dj = dyn[j];
+        const double mj = dj.m;
         const double ci = ri - 0.5 * k.overlap, cj = rj - 0.5 * k.overlap;
-        const Vec3 wj{wx[j], wy[j], wz[j]};
-        k.v_rel = vi - Vec3{vx[j], vy[j], vz[j]};
+        const Vec3 wj{dj.wx, dj.wy, dj.wz};
+        k.v_rel = vi - Vec3{dj.vx, dj.vy, dj.vz};
         k.arm_omega = wi * ci + wj * cj;
         k.omega_rel = wi - wj;
         k.r_eff = ri * rj / cut;
         k.m_eff = mi * mj / (mi + mj);
         if constexpr (kRolling == RollingKind::epsd) {
-          k.i_roll = 1.0 / (1.0 / (inertia[i] + mi * ri * ri) + 1.0 / (inertia[j] + mj * rj * rj));
+          k.i_roll = 1.0 / (1.0 / (di.inertia + mi * ri * ri) + 1.0 / (dj.inertia + mj * rj * rj));
         }
         const ContactForces c =
             evaluate_contact<kRolling>(row[mat[j]], k, dt, hist[s].shear, hist[s].roll);
@@ -345,7 +361,7 @@ void Simulation::pair_forces(double dt) {
         f += c.force;
         t += c.rolling - nt * ci;
         const Vec3 tj = -(c.rolling + nt * cj);
-        reaction[s] = {{-c.force.x, -c.force.y, -c.force.z}, {tj.x, tj.y, tj.z}};
+        reaction[reaction_index[s]] = {{-c.force.x, -c.force.y, -c.force.z}, {tj.x, tj.y, tj.z}};
         touching[s] = 1;
         ++contacts;
       }
@@ -363,8 +379,6 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
   const double max_ov = settings_.max_overlap_fraction;
   const Vec3 g = settings_.gravity;
   const std::uint32_t* poff = nl_.partner_offsets.data();
-  const std::uint32_t* pslot = nl_.partner_slots.data();
-  const std::uint8_t* touching = nl_.touching.data();
   const PairReaction* reaction = nl_.reaction.data();
   const std::size_t nwalls = walls_.size();
   const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
@@ -377,10 +391,8 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
     for (std::size_t i = begin; i < end; ++i) {
       Vec3 f{p_.fx[i], p_.fy[i], p_.fz[i]}, t{p_.tx[i], p_.ty[i], p_.tz[i]};
       for (std::uint32_t k = poff[i]; k < poff[i + 1]; ++k) {
-        const std::uint32_t s = pslot[k];
-        if (!touching[s]) continue;
-        f += Vec3{reaction[s].f[0], reaction[s].f[1], reaction[s].f[2]};
-        t += Vec3{reaction[s].t[0], reaction[s].t[1], reaction[s].t[2]};
+        f += Vec3{reaction[k].f[0], reaction[k].f[1], reaction[k].f[2]};
+        t += Vec3{reaction[k].t[0], reaction[k].t[1], reaction[k].t[2]};
       }
       const Vec3 xi = p_.position(i);
       const double ri = p_.radius[i], mi = p_.mass[i];
@@ -449,6 +461,7 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
         p_.vx[i] += a * f.x, p_.vy[i] += a * f.y, p_.vz[i] += a * f.z;
         p_.wx[i] += b * t.x, p_.wy[i] += b * t.y, p_.wz[i] += b * t.z;
         p_.x[i] += dt_ * p_.vx[i], p_.y[i] += dt_ * p_.vy[i], p_.z[i] += dt_ * p_.vz[i];
+        pack(i);
         const double dx = p_.x[i] - x0[i], dy = p_.y[i] - y0[i], dz = p_.z[i] - z0[i];
         moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
       }
@@ -534,8 +547,8 @@ double Simulation::potential_energy() const {
 
 std::size_t Simulation::memory_bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t b = p_.bytes() + nl_.bytes() + cap(index_of_id_) + cap(order_) + cap(wall_offsets_) +
-                  cap(wall_entries_) + cap(wall_count_);
+  std::size_t b = p_.bytes() + nl_.bytes() + cap(kpos_) + cap(kdyn_) + cap(index_of_id_) +
+                  cap(order_) + cap(wall_offsets_) + cap(wall_entries_) + cap(wall_count_);
   for (const auto& c : wall_chunk_out_)
     b += cap(c);
   return b;

@@ -128,7 +128,7 @@ const Bed& settled_bed(int tiles_x, int tiles_z) {
       }
     }
     auto sim = make_sim(bed);
-    sim->step(300);  // let the seams, where the tile walls were, close up
+    sim->step(3000);  // let the seams, where the tile walls were, close up and come to rest
     bed.positions = positions_of(*sim);
   }
   save_cached(bed);

@@ -20,10 +20,11 @@ struct ContactHistory {
   double roll[3] = {0.0, 0.0, 0.0};
 };
 
-/// What a pair stored at its owner passes to its partner: force and torque.
+/// What a pair stored at its owner passes to its partner: force and torque (zero while
+/// the pair does not touch).
 struct PairReaction {
-  double f[3];
-  double t[3];
+  double f[3] = {0.0, 0.0, 0.0};
+  double t[3] = {0.0, 0.0, 0.0};
 };
 
 class NeighborList {
@@ -53,8 +54,13 @@ class NeighborList {
   std::vector<std::uint32_t> neighbors;
   std::vector<ContactHistory> history;
   std::vector<std::uint8_t> touching;  ///< 1 if the pair was in contact at the last force pass
-  std::vector<PairReaction> reaction;  ///< on the partner, valid when touching
-  // Transposed CSR: the slots where particle j is the partner, in slot order.
+  // Reactions are stored in partner order (slot s writes reaction[reaction_index[s]]), so
+  // that the gather streams through them instead of chasing slots whose cache lines the
+  // pair pass evicted long ago.
+  std::vector<PairReaction> reaction;
+  std::vector<std::uint32_t> reaction_index;
+  // Transposed CSR: the slots where particle j is the partner, in slot order; reaction[k]
+  // for k in [partner_offsets[j], partner_offsets[j+1]) is what particle j receives.
   std::vector<std::uint32_t> partner_offsets;
   std::vector<std::uint32_t> partner_slots;
 

@@ -144,6 +144,20 @@ class Simulation {
     std::string what;
   };
   struct Scratch;
+  // Copies of what the pair loop reads of a partner, packed so that a partner costs one
+  // or two cache lines instead of one per SoA array; refreshed at every drift.
+  struct alignas(32) KernelPos {
+    double x, y, z, r;
+  };
+  struct alignas(64) KernelDyn {
+    double vx, vy, vz, m, wx, wy, wz, inertia;
+  };
+  void pack(std::size_t i) {
+    kpos_[i] = {p_.x[i], p_.y[i], p_.z[i], p_.radius[i]};
+    kdyn_[i] = {p_.vx[i], p_.vy[i], p_.vz[i], p_.mass[i],
+                p_.wx[i], p_.wy[i], p_.wz[i], p_.inertia[i]};
+  }
+  void pack_all();
 
   void rebuild(bool reorder);
   void compute_forces(double dt_history, double kick, bool drift);
@@ -166,6 +180,8 @@ class Simulation {
   std::vector<WallLoad> wall_loads_;
   std::function<void(Simulation&, double)> hook_;
   NeighborList nl_;
+  std::vector<KernelPos> kpos_;
+  std::vector<KernelDyn> kdyn_;
   std::vector<std::uint32_t> order_;
   // Wall contact history, CSR by particle index, and per-chunk output of the next step.
   std::vector<std::uint32_t> wall_offsets_;
