@@ -24,6 +24,21 @@ std::uint64_t spread_bits(std::uint64_t v) {
   return v;
 }
 
+// Stable counting sort of the indices [0, keys.size()) by key, keys < buckets:
+// start[b] .. start[b+1] delimit bucket b in items. O(N + buckets).
+void bucket_sort(const std::vector<std::uint32_t>& keys, std::size_t buckets,
+                 std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items) {
+  start.assign(buckets + 1, 0);
+  for (const auto k : keys)
+    ++start[k + 1];
+  for (std::size_t b = 0; b < buckets; ++b)
+    start[b + 1] += start[b];
+  items.resize(keys.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    items[fill[keys[i]]++] = static_cast<std::uint32_t>(i);
+}
+
 }  // namespace
 
 void NeighborList::clear() {
@@ -131,19 +146,7 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
           cell_coord(p.z[i], 2));
     }
   }
-  // Counting sort by cell: O(N + cells), stable.
-  cell_start_.assign(ncells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    ++cell_start_[cell_of_[i] + 1];
-  for (std::size_t c = 0; c < ncells; ++c)
-    cell_start_[c + 1] += cell_start_[c];
-  cell_items_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-    }
-  }
+  bucket_sort(cell_of_, ncells, cell_start_, cell_items_);
 
   const bool permuted = reorder;
   if (permuted) {
@@ -169,10 +172,7 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     for (std::size_t k = 0; k < n; ++k)
       cells[k] = cell_of_[order[k]];
     cell_of_.swap(cells);
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-    }
+    bucket_sort(cell_of_, ncells, cell_start_, cell_items_);
   }
   const std::vector<std::uint64_t>& old_ids = permuted ? old_ids_ : p.id;
 
@@ -247,18 +247,7 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   });
 
   // Transposed index, filled in slot order so every particle gathers in a fixed order.
-  partner_offsets.assign(n + 1, 0);
-  for (std::size_t s = 0; s < slots; ++s)
-    ++partner_offsets[neighbors[s] + 1];
-  for (std::size_t i = 0; i < n; ++i)
-    partner_offsets[i + 1] += partner_offsets[i];
-  partner_slots.resize(slots);
-  {
-    std::vector<std::uint32_t> fill(partner_offsets.begin(), partner_offsets.end() - 1);
-    for (std::size_t s = 0; s < slots; ++s) {
-      partner_slots[fill[neighbors[s]]++] = static_cast<std::uint32_t>(s);
-    }
-  }
+  bucket_sort(neighbors, n, partner_offsets, partner_slots);
   reaction_index.resize(slots);
   for (std::size_t k = 0; k < slots; ++k)
     reaction_index[partner_slots[k]] = static_cast<std::uint32_t>(k);
