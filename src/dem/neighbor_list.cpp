@@ -80,9 +80,12 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   neighbors.swap(old_neighbors_);
   history.swap(old_history_);
   touching.swap(old_touching_);
-  if (old_offsets_.size() != n + 1) {  // particles were added: start without history
+  if (old_offsets_.empty() || old_offsets_.size() > n + 1) {  // first build (or shrunk)
     old_offsets_.assign(n + 1, 0);
     old_neighbors_.clear();
+  } else {
+    // Particles appended since the last build have no old partners.
+    old_offsets_.resize(n + 1, old_offsets_.back());
   }
   if (n == 0) {
     clear();
@@ -252,6 +255,14 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   for (std::size_t k = 0; k < slots; ++k)
     reaction_index[partner_slots[k]] = static_cast<std::uint32_t>(k);
   reaction.assign(slots, PairReaction{});
+
+  // The previous list and the per-chunk buffers are only needed while building: give the
+  // memory back (re-allocating at the next build costs less than holding it every step).
+  std::vector<std::uint32_t>().swap(old_neighbors_);
+  std::vector<ContactHistory>().swap(old_history_);
+  std::vector<std::uint8_t>().swap(old_touching_);
+  std::vector<std::uint64_t>().swap(old_ids_);
+  std::vector<ChunkOut>().swap(chunks_);
 
   x0_ = p.x;
   y0_ = p.y;

@@ -230,6 +230,24 @@ TEST(Simulation, TangentialHistorySurvivesRebuildAndReorder) {
   EXPECT_EQ(steady, churned);
 }
 
+// Adding a particle between steps re-initialises the run but keeps the pair history.
+// Elastic (e = 1): the re-evaluated forces see the synchronised velocity, which would
+// change a dashpot force.
+TEST(Simulation, TangentialHistorySurvivesAddingParticles) {
+  auto run = [](bool add) {
+    Simulation sim(no_gravity(), table1(pair(1.0, 0.8)));
+    sim.add_particle({{0.0, 0, 0}, {}, {}, 0.0375, kOre});
+    sim.add_particle({{0.0748, 0, 0}, {0, 0.002, 0}, {}, 0.0375, kOre});
+    sim.step(2);
+    if (add) sim.add_particle({{5.0, 0, 0}, {}, {}, 0.0375, kOre});
+    sim.step(2);
+    return sim.particles().force(sim.index_of(1)).y;
+  };
+  const double plain = run(false), added = run(true);
+  EXPECT_LT(plain, 0.0);
+  EXPECT_NEAR(added / plain, 1.0, 1e-9);
+}
+
 TEST(Walls, RestingSphereLoadsThePlaneWithItsWeight) {
   Simulation sim(SimulationSettings{}, table1(pair(0.3, 0.5)));
   const double r = 0.05;
