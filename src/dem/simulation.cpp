@@ -247,6 +247,10 @@ void Simulation::compute_forces(double dt_history, double kick, bool drift) {
   chunk_moved2_.assign(chunks, 0.0);
   wall_count_.resize(p_.size());
   if (wall_chunk_out_.size() < chunks) wall_chunk_out_.resize(chunks);
+  // The caller may have raised the thread count since the last pass.
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  while (scratch_.size() < threads)
+    scratch_.push_back(std::make_unique<Scratch>());
   wall_material_.resize(walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w)
     wall_material_[w] = walls_[w]->material();
