@@ -44,7 +44,8 @@ void bucket_sort(const std::vector<std::uint32_t>& keys, std::size_t buckets,
 void NeighborList::clear() {
   offsets.assign(1, 0);
   neighbors.clear();
-  history.clear();
+  shear.clear();
+  roll.clear();
   touching.clear();
   reaction.clear();
   reaction_index.clear();
@@ -78,7 +79,8 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   // Keep the old list for the history transfer.
   offsets.swap(old_offsets_);
   neighbors.swap(old_neighbors_);
-  history.swap(old_history_);
+  shear.swap(old_shear_);
+  roll.swap(old_roll_);
   touching.swap(old_touching_);
   if (old_offsets_.empty() || old_offsets_.size() > n + 1) {  // first build (or shrunk)
     old_offsets_.assign(n + 1, 0);
@@ -179,13 +181,16 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   }
   const std::vector<std::uint64_t>& old_ids = permuted ? old_ids_ : p.id;
 
+  const bool with_roll = rolling_history;
+  const bool old_roll = old_roll_.size() == old_neighbors_.size() && !old_roll_.empty();
   const std::size_t nchunks = detail::chunk_count(n);
   if (chunks_.size() < nchunks) chunks_.resize(nchunks);
   count_.resize(n);
   for_each_chunk(n, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     ChunkOut& out = chunks_[chunk];
     out.nbr.clear();
-    out.hist.clear();
+    out.shear.clear();
+    out.roll.clear();
     out.touch.clear();
     auto& cand = out.candidates;
     for (std::size_t i = begin; i < end; ++i) {
@@ -222,10 +227,12 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
           ++s;
         out.nbr.push_back(j);
         if (s < se && old_ids[old_neighbors_[s]] == pid) {
-          out.hist.push_back(old_history_[s]);
+          out.shear.push_back(old_shear_[s]);
+          if (with_roll) out.roll.push_back(old_roll ? old_roll_[s] : Spring{});
           out.touch.push_back(old_touching_[s]);
         } else {
-          out.hist.push_back(ContactHistory{});
+          out.shear.push_back(Spring{});
+          if (with_roll) out.roll.push_back(Spring{});
           out.touch.push_back(0);
         }
       }
@@ -239,13 +246,16 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     offsets[i + 1] = offsets[i] + count_[i];
   const std::size_t slots = offsets[n];
   neighbors.resize(slots);
-  history.resize(slots);
+  shear.resize(slots);
+  roll.resize(with_roll ? slots : 0);
   touching.resize(slots);
   for_each_chunk(n, [&](std::size_t chunk, std::size_t begin, std::size_t) {
     const ChunkOut& out = chunks_[chunk];
     const std::size_t at = offsets[begin];
     std::copy(out.nbr.begin(), out.nbr.end(), neighbors.begin() + static_cast<long>(at));
-    std::copy(out.hist.begin(), out.hist.end(), history.begin() + static_cast<long>(at));
+    std::copy(out.shear.begin(), out.shear.end(), shear.begin() + static_cast<long>(at));
+    if (with_roll)
+      std::copy(out.roll.begin(), out.roll.end(), roll.begin() + static_cast<long>(at));
     std::copy(out.touch.begin(), out.touch.end(), touching.begin() + static_cast<long>(at));
   });
 
@@ -259,7 +269,8 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   // The previous list and the per-chunk buffers are only needed while building: give the
   // memory back (re-allocating at the next build costs less than holding it every step).
   std::vector<std::uint32_t>().swap(old_neighbors_);
-  std::vector<ContactHistory>().swap(old_history_);
+  std::vector<Spring>().swap(old_shear_);
+  std::vector<Spring>().swap(old_roll_);
   std::vector<std::uint8_t>().swap(old_touching_);
   std::vector<std::uint64_t>().swap(old_ids_);
   std::vector<ChunkOut>().swap(chunks_);
@@ -271,13 +282,13 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
 
 std::size_t NeighborList::bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t b = cap(offsets) + cap(neighbors) + cap(history) + cap(touching) + cap(reaction) +
-                  cap(reaction_index) + cap(partner_offsets) + cap(partner_slots) + cap(x0_) +
-                  cap(y0_) + cap(z0_) + cap(cell_of_) + cap(cell_start_) + cap(cell_items_) +
-                  cap(count_) + cap(old_offsets_) + cap(old_neighbors_) + cap(old_history_) +
-                  cap(old_touching_) + cap(old_ids_);
+  std::size_t b = cap(offsets) + cap(neighbors) + cap(shear) + cap(roll) + cap(touching) +
+                  cap(reaction) + cap(reaction_index) + cap(partner_offsets) + cap(partner_slots) +
+                  cap(x0_) + cap(y0_) + cap(z0_) + cap(cell_of_) + cap(cell_start_) +
+                  cap(cell_items_) + cap(count_) + cap(old_offsets_) + cap(old_neighbors_) +
+                  cap(old_shear_) + cap(old_roll_) + cap(old_touching_) + cap(old_ids_);
   for (const auto& c : chunks_) {
-    b += cap(c.nbr) + cap(c.hist) + cap(c.touch) + cap(c.candidates);
+    b += cap(c.nbr) + cap(c.shear) + cap(c.roll) + cap(c.touch) + cap(c.candidates);
   }
   return b;
 }

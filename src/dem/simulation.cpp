@@ -146,6 +146,7 @@ void Simulation::initialize() {
   while (scratch_.size() < threads)
     scratch_.push_back(std::make_unique<Scratch>());
   pack_all();
+  nl_.rolling_history = model_.rolling() == RollingKind::epsd;
   rebuild(settings_.reorder_every > 0);
   compute_forces(0.0, 0.0, false);
   initialized_ = true;
@@ -305,7 +306,8 @@ void Simulation::pair_forces(double dt) {
   const double max_ov = settings_.max_overlap_fraction;
   const std::uint32_t* off = nl_.offsets.data();
   const std::uint32_t* nbr = nl_.neighbors.data();
-  ContactHistory* hist = nl_.history.data();
+  Spring* shear = nl_.shear.data();
+  Spring* roll = nl_.roll.data();  // empty unless EPSD
   std::uint8_t* touching = nl_.touching.data();
   PairReaction* reaction = nl_.reaction.data();
   const std::uint32_t* reaction_index = nl_.reaction_index.data();
@@ -333,34 +335,39 @@ void Simulation::pair_forces(double dt) {
         const double r2 = norm2(d);
         if (r2 >= cut * cut) {
           if (touching[s]) {
-            hist[s] = ContactHistory{};
+            shear[s] = Spring{};
+            if constexpr (kRolling == RollingKind::epsd) roll[s] = Spring{};
             reaction[reaction_index[s]] = PairReaction{};
             touching[s] = 0;
           }
           continue;
         }
         const double r = std::sqrt(r2);
+        const KernelDyn& dj = dyn[j];
+        const double mj = dj.m;
+        // One division for 1/r, R* and m* (all symmetric in i, j, so the pair's force on j
+        // stays the exact negation of that on i).
+        const double msum = mi + mj;
+        const double inv = 1.0 / (r * cut * msum);
         ContactKinematics k;
-        k.n = d * (1.0 / r);
+        k.n = d * (inv * cut * msum);
         k.overlap = cut - r;
         if (k.overlap > max_ov * std::min(ri, rj) && faults_[chunk].what.empty()) {
           faults_[chunk].what = overlap_fault(i, "particle id " + std::to_string(p_.id[j]),
                                               k.overlap, std::min(ri, rj));
         }
-        const KernelDyn& dj = dyn[j];
-        const double mj = dj.m;
         const double ci = ri - 0.5 * k.overlap, cj = rj - 0.5 * k.overlap;
         const Vec3 wj{dj.wx, dj.wy, dj.wz};
         k.v_rel = vi - Vec3{dj.vx, dj.vy, dj.vz};
         k.arm_omega = wi * ci + wj * cj;
         k.omega_rel = wi - wj;
-        k.r_eff = ri * rj / cut;
-        k.m_eff = mi * mj / (mi + mj);
+        k.r_eff = ri * rj * (inv * r * msum);
+        k.m_eff = mi * mj * (inv * r * cut);
         if constexpr (kRolling == RollingKind::epsd) {
           k.i_roll = 1.0 / (1.0 / (di.inertia + mi * ri * ri) + 1.0 / (dj.inertia + mj * rj * rj));
         }
-        const ContactForces c =
-            evaluate_contact<kRolling>(row[mat[j]], k, dt, hist[s].shear, hist[s].roll);
+        const ContactForces c = evaluate_contact<kRolling>(
+            row[mat[j]], k, dt, shear[s].v, kRolling == RollingKind::epsd ? roll[s].v : nullptr);
         const Vec3 nt = cross(k.n, c.tangential);
         f += c.force;
         t += c.rolling - nt * ci;

@@ -182,13 +182,14 @@ TEST(NeighborList, HistoryFollowsStableIdsAcrossReorder) {
     p.push_back({u(rng), u(rng), u(rng)}, {}, {}, 0.02, 1.0, 1.0, 0, i);
   }
   NeighborList nl;
+  nl.rolling_history = true;
   std::vector<std::uint32_t> order;
   nl.build(p, 0.01, false, order);
   auto tag = [](std::uint64_t a, std::uint64_t b) { return static_cast<double>(a * 10007 + b); };
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-      nl.history[s].shear[0] = tag(p.id[i], p.id[nl.neighbors[s]]);
-      nl.history[s].roll[2] = -1.0;
+      nl.shear[s].v[0] = tag(p.id[i], p.id[nl.neighbors[s]]);
+      nl.roll[s].v[2] = -1.0;
     }
   }
   const std::size_t pairs = nl.pair_count();
@@ -200,8 +201,8 @@ TEST(NeighborList, HistoryFollowsStableIdsAcrossReorder) {
   EXPECT_TRUE(moved);
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-      EXPECT_EQ(nl.history[s].shear[0], tag(p.id[i], p.id[nl.neighbors[s]]));
-      EXPECT_EQ(nl.history[s].roll[2], -1.0);
+      EXPECT_EQ(nl.shear[s].v[0], tag(p.id[i], p.id[nl.neighbors[s]]));
+      EXPECT_EQ(nl.roll[s].v[2], -1.0);
     }
   }
 }

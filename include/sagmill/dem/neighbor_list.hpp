@@ -20,6 +20,11 @@ struct ContactHistory {
   double roll[3] = {0.0, 0.0, 0.0};
 };
 
+/// One spring of a pair's history (3 doubles).
+struct Spring {
+  double v[3] = {0.0, 0.0, 0.0};
+};
+
 /// What a pair stored at its owner passes to its partner: force and torque (zero while
 /// the pair does not touch).
 struct PairReaction {
@@ -52,7 +57,11 @@ class NeighborList {
   // sorted by stable id.
   std::vector<std::uint32_t> offsets;
   std::vector<std::uint32_t> neighbors;
-  std::vector<ContactHistory> history;
+  /// Keep a rolling spring per pair (EPSD); without it, `roll` stays empty and the
+  /// force pass moves 24 bytes less per pair.
+  bool rolling_history = false;
+  std::vector<Spring> shear;
+  std::vector<Spring> roll;
   std::vector<std::uint8_t> touching;  ///< 1 if the pair was in contact at the last force pass
   // Reactions are stored in partner order (slot s writes reaction[reaction_index[s]]), so
   // that the gather streams through them instead of chasing slots whose cache lines the
@@ -70,14 +79,15 @@ class NeighborList {
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_;
   struct ChunkOut {
     std::vector<std::uint32_t> nbr;
-    std::vector<ContactHistory> hist;
+    std::vector<Spring> shear;
+    std::vector<Spring> roll;
     std::vector<std::uint8_t> touch;
     std::vector<std::pair<std::uint64_t, std::uint32_t>> candidates;
   };
   std::vector<ChunkOut> chunks_;
   std::vector<std::uint32_t> count_;
   std::vector<std::uint32_t> old_offsets_, old_neighbors_;
-  std::vector<ContactHistory> old_history_;
+  std::vector<Spring> old_shear_, old_roll_;
   std::vector<std::uint8_t> old_touching_;
   std::vector<std::uint64_t> old_ids_;
 };
