@@ -345,12 +345,12 @@ void Simulation::pair_forces(double dt) {
         const double r = std::sqrt(r2);
         const KernelDyn& dj = dyn[j];
         const double mj = dj.m;
-        // One division for 1/r, R* and m* (all symmetric in i, j, so the pair's force on j
-        // stays the exact negation of that on i).
+        // R* and m* share one division that does not wait for the square root; both are
+        // symmetric in i, j, so the pair's force on j stays the exact negation of that on i.
         const double msum = mi + mj;
-        const double inv = 1.0 / (r * cut * msum);
+        const double inv_cm = 1.0 / (cut * msum);
         ContactKinematics k;
-        k.n = d * (inv * cut * msum);
+        k.n = d * (1.0 / r);
         k.overlap = cut - r;
         if (k.overlap > max_ov * std::min(ri, rj) && faults_[chunk].what.empty()) {
           faults_[chunk].what = overlap_fault(i, "particle id " + std::to_string(p_.id[j]),
@@ -361,8 +361,8 @@ void Simulation::pair_forces(double dt) {
         k.v_rel = vi - Vec3{dj.vx, dj.vy, dj.vz};
         k.arm_omega = wi * ci + wj * cj;
         k.omega_rel = wi - wj;
-        k.r_eff = ri * rj * (inv * r * msum);
-        k.m_eff = mi * mj * (inv * r * cut);
+        k.r_eff = ri * rj * (msum * inv_cm);
+        k.m_eff = mi * mj * (cut * inv_cm);
         if constexpr (kRolling == RollingKind::epsd) {
           k.i_roll = 1.0 / (1.0 / (di.inertia + mi * ri * ri) + 1.0 / (dj.inertia + mj * rj * rj));
         }
