@@ -26,8 +26,9 @@ std::uint64_t spread_bits(std::uint64_t v) {
 
 // Stable counting sort of the indices [0, keys.size()) by key, keys < buckets:
 // start[b] .. start[b+1] delimit bucket b in items. O(N + buckets).
-void bucket_sort(const std::vector<std::uint32_t>& keys, std::size_t buckets,
-                 std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items) {
+template <class Keys, class Items>
+void bucket_sort(const Keys& keys, std::size_t buckets, std::vector<std::uint32_t>& start,
+                 Items& items) {
   start.assign(buckets + 1, 0);
   for (const auto k : keys)
     ++start[k + 1];
@@ -268,10 +269,10 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
 
   // The previous list and the per-chunk buffers are only needed while building: give the
   // memory back (re-allocating at the next build costs less than holding it every step).
-  std::vector<std::uint32_t>().swap(old_neighbors_);
-  std::vector<Spring>().swap(old_shear_);
-  std::vector<Spring>().swap(old_roll_);
-  std::vector<std::uint8_t>().swap(old_touching_);
+  HugeVector<std::uint32_t>().swap(old_neighbors_);
+  HugeVector<Spring>().swap(old_shear_);
+  HugeVector<Spring>().swap(old_roll_);
+  HugeVector<std::uint8_t>().swap(old_touching_);
   std::vector<std::uint64_t>().swap(old_ids_);
   std::vector<ChunkOut>().swap(chunks_);
 

@@ -178,7 +178,7 @@ BENCHMARK(BM_SettledBed)
     ->ArgNames({"tiles_x", "tiles_z", "threads"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
-    ->MinTime(2.0);
+    ->MinTime(5.0);
 
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "sagmill/dem/huge_page_allocator.hpp"
 #include "sagmill/dem/particles.hpp"
 
 namespace sagmill::dem {
@@ -56,22 +57,22 @@ class NeighborList {
   // CSR of pairs by owner: owner i's partners are neighbors[offsets[i] .. offsets[i+1]),
   // sorted by stable id.
   std::vector<std::uint32_t> offsets;
-  std::vector<std::uint32_t> neighbors;
+  HugeVector<std::uint32_t> neighbors;
   /// Keep a rolling spring per pair (EPSD); without it, `roll` stays empty and the
   /// force pass moves 24 bytes less per pair.
   bool rolling_history = false;
-  std::vector<Spring> shear;
-  std::vector<Spring> roll;
-  std::vector<std::uint8_t> touching;  ///< 1 if the pair was in contact at the last force pass
+  HugeVector<Spring> shear;
+  HugeVector<Spring> roll;
+  HugeVector<std::uint8_t> touching;  ///< 1 if the pair was in contact at the last force pass
   // Reactions are stored in partner order (slot s writes reaction[reaction_index[s]]), so
   // that the gather streams through them instead of chasing slots whose cache lines the
   // pair pass evicted long ago.
-  std::vector<PairReaction> reaction;
-  std::vector<std::uint32_t> reaction_index;
+  HugeVector<PairReaction> reaction;
+  HugeVector<std::uint32_t> reaction_index;
   // Transposed CSR: the slots where particle j is the partner, in slot order; reaction[k]
   // for k in [partner_offsets[j], partner_offsets[j+1]) is what particle j receives.
   std::vector<std::uint32_t> partner_offsets;
-  std::vector<std::uint32_t> partner_slots;
+  HugeVector<std::uint32_t> partner_slots;
 
  private:
   std::vector<double> x0_, y0_, z0_;  // positions at the last build
@@ -86,9 +87,10 @@ class NeighborList {
   };
   std::vector<ChunkOut> chunks_;
   std::vector<std::uint32_t> count_;
-  std::vector<std::uint32_t> old_offsets_, old_neighbors_;
-  std::vector<Spring> old_shear_, old_roll_;
-  std::vector<std::uint8_t> old_touching_;
+  std::vector<std::uint32_t> old_offsets_;
+  HugeVector<std::uint32_t> old_neighbors_;
+  HugeVector<Spring> old_shear_, old_roll_;
+  HugeVector<std::uint8_t> old_touching_;
   std::vector<std::uint64_t> old_ids_;
 };
 

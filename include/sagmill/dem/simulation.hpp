@@ -180,8 +180,8 @@ class Simulation {
   std::vector<WallLoad> wall_loads_;
   std::function<void(Simulation&, double)> hook_;
   NeighborList nl_;
-  std::vector<KernelPos> kpos_;
-  std::vector<KernelDyn> kdyn_;
+  HugeVector<KernelPos> kpos_;
+  HugeVector<KernelDyn> kdyn_;
   std::vector<std::uint32_t> order_;
   // Wall contact history, CSR by particle index, and per-chunk output of the next step.
   std::vector<std::uint32_t> wall_offsets_;
