@@ -483,25 +483,47 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
 
 void Simulation::finish_wall_entries() {
   const std::size_t n = p_.size();
+  const std::size_t chunks = chunk_count(n);
+  const std::size_t nw = walls_.size();
+  // Chunk bases (serial over chunks), then each chunk places its entries and sums its
+  // wall loads in particle order; chunk partials are added in chunk order below.
+  chunk_base_.resize(chunks + 1);
+  chunk_base_[0] = 0;
+  for (std::size_t c = 0; c < chunks; ++c) {
+    chunk_base_[c + 1] = chunk_base_[c] + static_cast<std::uint32_t>(wall_chunk_out_[c].size());
+  }
   wall_offsets_.resize(n + 1);
   wall_offsets_[0] = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    wall_offsets_[i + 1] = wall_offsets_[i] + wall_count_[i];
-  wall_entries_.resize(wall_offsets_[n]);
-  const std::size_t chunks = chunk_count(n);
-  for (std::size_t c = 0; c < chunks; ++c) {
+  wall_entries_.resize(chunk_base_[chunks]);
+  chunk_loads_.assign(chunks * nw, WallLoad{});
+  for_each_chunk(n, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    std::uint32_t at = chunk_base_[c];
+    for (std::size_t i = begin; i < end; ++i) {
+      at += wall_count_[i];
+      wall_offsets_[i + 1] = at;
+    }
     const auto& out = wall_chunk_out_[c];
-    std::copy(out.begin(), out.end(),
-              wall_entries_.begin() + static_cast<long>(wall_offsets_[c * detail::kChunk]));
-  }
+    std::copy(out.begin(), out.end(), wall_entries_.begin() + static_cast<long>(chunk_base_[c]));
+    WallLoad* loads = chunk_loads_.data() + c * nw;
+    for (const auto& e : out) {
+      WallLoad& l = loads[e.wall];
+      l.force -= e.force;
+      l.torque += e.torque;
+      l.power += e.power;
+      ++l.contacts;
+    }
+  });
   for (auto& l : wall_loads_)
     l = WallLoad{};
-  for (const auto& e : wall_entries_) {
-    WallLoad& l = wall_loads_[e.wall];
-    l.force -= e.force;
-    l.torque += e.torque;
-    l.power += e.power;
-    ++l.contacts;
+  for (std::size_t c = 0; c < chunks; ++c) {
+    for (std::size_t w = 0; w < nw; ++w) {
+      const WallLoad& part = chunk_loads_[c * nw + w];
+      WallLoad& l = wall_loads_[w];
+      l.force += part.force;
+      l.torque += part.torque;
+      l.power += part.power;
+      l.contacts += part.contacts;
+    }
   }
 }
 

@@ -188,6 +188,8 @@ class Simulation {
   std::vector<WallEntry> wall_entries_;
   std::vector<std::uint32_t> wall_count_;
   std::vector<std::vector<WallEntry>> wall_chunk_out_;
+  std::vector<std::uint32_t> chunk_base_;  // first wall entry of each chunk
+  std::vector<WallLoad> chunk_loads_;      // per chunk and wall: partial loads
   std::vector<std::unique_ptr<Scratch>> scratch_;
   std::vector<int> wall_material_;
   std::vector<Fault> faults_;  // per chunk: the first fault found in it
