@@ -1,0 +1,97 @@
+#pragma once
+// Broad phase: a cell grid (cell edge >= largest diameter + skin) sorted by counting
+// sort, and a half Verlet list in CSR form. Each pair is stored once, at the particle
+// with the smaller stable id, with its contact history (shear spring, rolling spring)
+// alongside so that the force loop does no lookups; at a rebuild the history moves to
+// the new list by merging the sorted partner ids. A transposed index lets every
+// particle gather, in a fixed order, the reactions of the pairs stored at its partners.
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "sagmill/dem/huge_page_allocator.hpp"
+#include "sagmill/dem/particles.hpp"
+
+namespace sagmill::dem {
+
+/// History of one pair (or wall) contact: Mindlin shear spring and EPSD rolling spring.
+struct ContactHistory {
+  double shear[3] = {0.0, 0.0, 0.0};
+  double roll[3] = {0.0, 0.0, 0.0};
+};
+
+/// One spring of a pair's history (3 doubles).
+struct Spring {
+  double v[3] = {0.0, 0.0, 0.0};
+};
+
+/// What a pair stored at its owner passes to its partner: force and torque (zero while
+/// the pair does not touch).
+struct PairReaction {
+  double f[3] = {0.0, 0.0, 0.0};
+  double t[3] = {0.0, 0.0, 0.0};
+};
+
+class NeighborList {
+ public:
+  /// Builds the list for cut-off r_i + r_j + skin, carrying the history of every pair
+  /// that is still listed. When `reorder` is true, `p` is first permuted along the cell
+  /// order and the permutation (new index k held old index order[k]) is returned in
+  /// `order`; otherwise `order` is left empty. Deterministic for any thread count.
+  void build(ParticleData& p, double skin, bool reorder, std::vector<std::uint32_t>& order);
+
+  /// Largest squared displacement since the last build.
+  double max_displacement2(const ParticleData& p) const;
+
+  /// Positions at the last build (for the displacement test).
+  const double* reference_x() const { return x0_.data(); }
+  const double* reference_y() const { return y0_.data(); }
+  const double* reference_z() const { return z0_.data(); }
+
+  std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+  std::size_t pair_count() const { return neighbors.size(); }
+  std::size_t bytes() const;
+  void clear();
+
+  // CSR of pairs by owner: owner i's partners are neighbors[offsets[i] .. offsets[i+1]),
+  // sorted by stable id.
+  std::vector<std::uint32_t> offsets;
+  HugeVector<std::uint32_t> neighbors;
+  /// Keep a rolling spring per pair (EPSD); without it, `roll` stays empty and the
+  /// force pass moves 24 bytes less per pair.
+  bool rolling_history = false;
+  HugeVector<Spring> shear;
+  HugeVector<Spring> roll;
+  HugeVector<std::uint8_t> touching;  ///< 1 if the pair was in contact at the last force pass
+  // Reactions are stored in partner order (slot s writes reaction[reaction_index[s]]), so
+  // that the gather streams through them instead of chasing slots whose cache lines the
+  // pair pass evicted long ago.
+  HugeVector<PairReaction> reaction;
+  HugeVector<std::uint32_t> reaction_index;
+  // Transposed CSR: the slots where particle j is the partner, in slot order; reaction[k]
+  // for k in [partner_offsets[j], partner_offsets[j+1]) is what particle j receives.
+  std::vector<std::uint32_t> partner_offsets;
+  HugeVector<std::uint32_t> partner_slots;
+
+ private:
+  std::vector<double> x0_, y0_, z0_;  // positions at the last build
+  // Cell grid scratch, kept to avoid reallocating at every build.
+  std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_;
+  struct ChunkOut {
+    std::vector<std::uint32_t> nbr;
+    std::vector<Spring> shear;
+    std::vector<Spring> roll;
+    std::vector<std::uint8_t> touch;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> candidates;
+  };
+  std::vector<ChunkOut> chunks_;
+  std::vector<std::uint32_t> count_;
+  std::vector<std::uint32_t> old_offsets_;
+  HugeVector<std::uint32_t> old_neighbors_;
+  HugeVector<Spring> old_shear_, old_roll_;
+  HugeVector<std::uint8_t> old_touching_;
+  std::vector<std::uint64_t> old_ids_;
+};
+
+}  // namespace sagmill::dem
