@@ -3,3 +3,4 @@
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE sagmill::dem benchmark::benchmark sagmill_build_flags)
 target_compile_definitions(bench_dem PRIVATE SAGMILL_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+include(${CMAKE_CURRENT_SOURCE_DIR}/mesh.cmake OPTIONAL)
