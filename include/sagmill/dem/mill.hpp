@@ -1,0 +1,227 @@
+#pragma once
+// The SAG mill as a library: a drum (mesh with lifters, or an analytic cylinder) in the DEM
+// engine, filled with a charge of ore and steel balls, settled at rest, then turned at ω(t).
+//
+// Workflow:
+//   MillSpec spec = read_mill_spec(config.root(), config_dir);  // or fill it in code
+//   config.reject_unknown_keys();
+//   Mill mill(spec);
+//   mill.fill();                       // insert (packing or factory) + settle at rest
+//   mill.rotate(10.0, 0.01);           // ω from spec.speed, samples every 10 ms
+//   // or drive it: mill.set_omega(w); mill.advance(steps); mill.drum_power_w() ...
+//
+// Conventions (sagmill's): drum axis z from 0 to L through the origin, gravity −y, ω > 0
+// turns the drum counter-clockwise seen from +z. Torque and power are those the drive puts
+// into the charge: T_z = −(torque of the particles on the drum about z), P = Σ F·v_wall =
+// T_z·ω (equal up to round-off; see docs/drum.md §9).
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sagmill/dem/drum_mesh.hpp"
+#include "sagmill/dem/drum_motion.hpp"
+#include "sagmill/dem/material.hpp"
+#include "sagmill/dem/simulation.hpp"
+#include "sagmill/dem/triangle_mesh.hpp"
+
+namespace sagmill::io {
+class ConfigSection;
+}
+
+namespace sagmill::dem {
+
+class MeshDrumWall;
+class CylinderWall;
+
+/// The charge: ore of one size plus an optional steel-ball charge.
+struct ChargeSpec {
+  std::size_t ore_count = 10000;
+  double ore_diameter_m = 0.075;
+  /// Default: no balls (see docs/drum.md §10: steel's stiffness cuts the time step ~25×).
+  std::size_t ball_count = 0;
+  double ball_diameter_m = 0.1;
+  std::string fill_method = "packing";  ///< "packing" (jittered lattice) | "factory" (roof)
+  std::uint64_t seed = 1;
+  /// Packing: lattice spacing = (1 + gap) × largest diameter; sites jittered by up to
+  /// jitter × the gap (so spheres never overlap).
+  double packing_gap_fraction = 0.05;
+  double packing_jitter_fraction = 0.9;
+  /// Factory: particles inserted per second (rate-limited), in a slab near the roof of
+  /// height factory_height_m (0: 3 × the largest diameter), falling at factory_speed_m_s.
+  double factory_rate_per_s = 5000.0;
+  double factory_height_m = 0.0;
+  double factory_speed_m_s = 0.0;
+  /// Settling stops when the kinetic energy per kilogram of charge drops below this
+  /// (J/kg; 1e-3 ≈ an rms speed of 4.5 cm/s) or after settle_max_time_s.
+  double settle_ke_per_kg = 1e-3;
+  double settle_max_time_s = 30.0;
+  /// Minimum settling time before the energy test applies (s).
+  double settle_min_time_s = 0.2;
+};
+
+struct MillSpec {
+  DrumParameters drum;  ///< generator parameters (also used for the cylinder wall)
+  /// The drum mesh; empty = generate from `drum` (read_mill_spec fills it, also for an
+  /// imported [drum.mesh] file).
+  TriangleMesh mesh;
+  bool mesh_imported = false;
+  std::string wall_type = "mesh";  ///< "mesh" | "cylinder" (analytic, no lifters)
+  /// Axial slice: a short drum of slice_length_m (end walls as configured). Periodic z
+  /// boundaries are not available yet (periodic = true is refused).
+  bool slice = false;
+  double slice_length_m = 0.5;
+  bool periodic = false;
+  ChargeSpec charge;
+  OmegaSchedule speed = OmegaSchedule::constant(1.5);
+  /// Driven: ω is set by the caller (set_omega); the schedule only gives ω(0).
+  bool driven = false;
+  SimulationSettings simulation;
+  MaterialTable materials;
+  std::string ore_material = "ore";
+  std::string ball_material = "steel";
+  std::string liner_material = "liner";
+  /// Rebuild the neighbour list early when more than this fraction of the particles had
+  /// to query the BVH directly (stale mesh-wall cache) since the last rebuild.
+  double stale_rebuild_fraction = 0.02;
+};
+
+/// Reads [drum] (DrumParameters keys, plus wall = "mesh"|"cylinder", liner_material,
+/// [drum.mesh] for an imported mesh), materials_file (root key, relative to base_dir; else
+/// [[material]]/[[interaction]] tables in the root; else data/materials/paper-table1.toml),
+/// [charge] (ore_count, ore_size_mm, ball_count, ball_size_mm, fill, seed, ore_material,
+/// ball_material, packing_gap, packing_jitter, factory_rate_per_s, factory_height_m,
+/// factory_speed_m_s, settle_ke_j_per_kg, settle_max_s, settle_min_s), [speed]
+/// (RotatingFrame keys: mode, omega_rad_s, ramp/schedule keys), [simulation]
+/// (read_simulation_settings) and [slice] (enabled, length_m, periodic). Every value is
+/// range-checked; the caller runs reject_unknown_keys().
+MillSpec read_mill_spec(const io::ConfigSection& root, const std::filesystem::path& base_dir);
+
+/// How full the drum is.
+struct FillReport {
+  std::string method;
+  std::size_t ore_count = 0;
+  std::size_t ball_count = 0;
+  std::size_t inserted = 0;
+  double drum_volume_m3 = 0.0;   ///< interior volume the charge may occupy
+  double solid_volume_m3 = 0.0;  ///< Σ π d³/6
+  double solid_fraction = 0.0;   ///< solid / drum volume
+  double bulk_fraction = 0.0;    ///< solid / 0.6 / drum volume (nominal random packing)
+  double charge_mass_kg = 0.0;
+  double settle_time_s = 0.0;     ///< simulated time of insertion + settling
+  double kinetic_energy_j = 0.0;  ///< at the end of settling
+  bool settled = false;           ///< the energy criterion was met
+  std::uint64_t steps = 0;        ///< engine steps spent filling
+};
+
+/// Where the charge is (for regime detection: centrifuging, riding over the top).
+struct ChargeState {
+  Vec3 centre_of_mass;
+  double fraction_at_shell = 0.0;    ///< centre within (lifter height + 1 diameter) of R
+  double fraction_above_axis = 0.0;  ///< y > 0
+  /// At the shell and above the axis: packed between lifters riding over the top.
+  double fraction_riding_over_top = 0.0;
+  double mean_speed_m_s = 0.0;
+};
+
+/// One sample of the drum's time series.
+struct MillSample {
+  double time_s = 0.0;
+  double angle_rad = 0.0;
+  double omega_rad_s = 0.0;
+  double torque_z_n_m = 0.0;  ///< drive torque about the axis
+  double power_w = 0.0;       ///< Σ F·v_wall (drive → charge)
+  double kinetic_energy_j = 0.0;
+};
+
+class Mill {
+ public:
+  explicit Mill(const MillSpec& spec);
+  ~Mill();
+  Mill(const Mill&) = delete;
+  Mill& operator=(const Mill&) = delete;
+
+  Simulation& simulation() { return *sim_; }
+  const Simulation& simulation() const { return *sim_; }
+  const MillSpec& spec() const { return spec_; }
+
+  /// Inserts the charge (spec.charge.fill_method) and settles it with the drum at rest.
+  /// InputError (with the fill fraction) when the charge cannot fit. Time restarts at 0
+  /// for the rotation: the schedule's t = 0 is the end of filling.
+  void fill();
+  bool filled() const { return filled_; }
+
+  /// Runs the engine n steps with the drum turning (schedule or caller's ω).
+  void advance(std::uint64_t steps);
+  /// Runs `duration_s` and appends a sample every `sample_every_s` (≥ one step) to history().
+  void rotate(double duration_s, double sample_every_s);
+
+  /// Caller-driven speed from now on (switches a prescribed drum to driven mode).
+  void set_omega(double omega_rad_s);
+  /// Called at every step before forces, with the mill time since the start of rotation:
+  /// the place for a controller to call set_omega().
+  void set_control_hook(std::function<void(Mill&, double t)> hook) { control_ = std::move(hook); }
+
+  double omega() const;
+  double drum_angle_rad() const;
+  /// Time since the start of rotation (s).
+  double time_s() const;
+  double drum_torque_z_n_m() const;
+  double drum_power_w() const;
+  /// Σ F·v over the drum's contacts minus T_z·ω (a consistency check, ≈ 0).
+  double power_mismatch_w() const;
+  MillSample sample() const;
+  const std::vector<MillSample>& history() const { return history_; }
+  void clear_history() { history_.clear(); }
+
+  FillReport fill_report() const { return report_; }
+  ChargeState charge_state() const;
+
+  /// The drum mesh (null for the cylinder wall).
+  const TriangleMesh* mesh() const;
+  double radius_m() const { return radius_; }
+  double length_m() const { return length_; }
+  /// Radius of the lifter tops (= radius_m() without lifters or for imported meshes:
+  /// the smallest vertex distance from the axis on the shell side).
+  double inner_radius_m() const { return inner_radius_; }
+  double volume_m3() const { return volume_; }
+  int ore_material() const { return ore_; }
+  int ball_material() const { return ball_; }
+  int liner_material() const { return liner_; }
+
+  /// Mesh-wall cache: BVH fallbacks (stale queries) over all find_contacts calls since
+  /// fill(), and rebuilds the mill requested because of them.
+  std::size_t stale_queries() const { return stale_total_; }
+  std::size_t wall_queries() const { return queries_total_; }
+  std::size_t stale_rebuilds() const { return stale_rebuilds_; }
+
+ private:
+  void hook(double engine_time);
+  void fill_packing();
+  void fill_factory();
+  void settle(double t_start);
+  void refuse(const std::string& why) const;
+  std::vector<double> charge_diameters() const;
+
+  MillSpec spec_;
+  std::unique_ptr<Simulation> sim_;
+  MeshDrumWall* mesh_wall_ = nullptr;
+  CylinderWall* cylinder_wall_ = nullptr;
+  std::size_t wall_index_ = 0;
+  RotatingFrame frame_;
+  bool rotating_ = false;
+  bool filled_ = false;
+  double t0_ = 0.0;  // engine time at the start of rotation
+  double radius_ = 0.0, length_ = 0.0, inner_radius_ = 0.0, volume_ = 0.0;
+  int ore_ = 0, ball_ = 0, liner_ = 0;
+  FillReport report_;
+  std::vector<MillSample> history_;
+  std::function<void(Mill&, double)> control_;
+  std::size_t stale_total_ = 0, queries_total_ = 0, stale_rebuilds_ = 0;
+  std::size_t stale_seen_ = 0;  // stale count of the wall already added to stale_total_
+};
+
+}  // namespace sagmill::dem

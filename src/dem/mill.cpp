@@ -1,0 +1,547 @@
+#include "sagmill/dem/mill.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "sagmill/dem/mesh_drum_wall.hpp"
+#include "sagmill/dem/walls.hpp"
+#include "sagmill/io/config.hpp"
+#include "sagmill/io/data_path.hpp"
+#include "sagmill/io/error.hpp"
+
+namespace sagmill::dem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNominalPacking = 0.6;
+
+// Portable, seeded random numbers (std:: distributions differ between libraries).
+class SplitMix {
+ public:
+  explicit SplitMix(std::uint64_t seed) : s_(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  double uniform(double a, double b) { return a + (b - a) * uniform(); }
+  std::size_t below(std::size_t n) { return static_cast<std::size_t>(uniform() * n); }
+
+ private:
+  std::uint64_t s_;
+};
+
+// The charge in a seeded random order: diameters d (ore first, then balls; shuffled in
+// place) and the material of each.
+std::vector<int> shuffled_kinds(std::vector<double>& d, std::size_t ore_count, int ore, int ball,
+                                SplitMix& rng) {
+  std::vector<int> kind(ore_count, ore);
+  kind.resize(d.size(), ball);
+  for (std::size_t k = d.size(); k > 1; --k) {
+    const std::size_t j = rng.below(k);
+    std::swap(d[k - 1], d[j]);
+    std::swap(kind[k - 1], kind[j]);
+  }
+  return kind;
+}
+
+std::string pct(double f) {
+  std::ostringstream s;
+  s.precision(3);
+  s << 100.0 * f << " %";
+  return s.str();
+}
+
+}  // namespace
+
+MillSpec read_mill_spec(const io::ConfigSection& root, const std::filesystem::path& base_dir) {
+  MillSpec s;
+  const io::ConfigSection drum = root.section("drum");
+  s.wall_type = drum.get_string("wall", s.wall_type, {"mesh", "cylinder"});
+  s.liner_material = drum.get_string("liner_material", s.liner_material);
+
+  const io::ConfigSection slice = root.section("slice");
+  s.slice = slice.get_bool("enabled", s.slice);
+  s.slice_length_m = slice.get_double("length_m", s.slice_length_m, {0.0, 100.0, true, false});
+  s.periodic = slice.get_bool("periodic", s.periodic);
+  if (s.periodic) {
+    throw InputError(slice.where("periodic") +
+                     ": axially periodic slices need a periodic z boundary in the engine, "
+                     "which is not available yet; use periodic = false (a short closed slice)");
+  }
+
+  const bool imported = drum.section("mesh").has("file");
+  s.drum = DrumParameters::from_config(drum);
+  if (s.slice) {
+    if (imported) {
+      throw InputError(slice.where("enabled") + ": a slice needs the generated drum, not " +
+                       drum.where("mesh.file"));
+    }
+    s.drum.length_m = s.slice_length_m;
+    s.drum.validate(slice.where("length_m"));
+  }
+  if (s.wall_type == "mesh") {
+    if (imported) {
+      s.mesh = load_drum_mesh(drum, base_dir);
+      s.mesh_imported = true;
+    } else {
+      s.mesh = generate_drum_mesh(s.drum);
+    }
+  } else if (imported) {
+    throw InputError(drum.where("wall") + ": the analytic cylinder takes no mesh file");
+  }
+
+  if (root.has("materials_file")) {
+    std::filesystem::path f = root.get_string("materials_file", "");
+    if (f.is_relative()) f = base_dir / f;
+    s.materials = load_materials(f);
+  } else if (!root.section_array("material").empty()) {
+    s.materials = read_materials(root);
+  } else {
+    s.materials = load_materials(io::find_data_file("materials/paper-table1.toml"));
+  }
+
+  const io::ConfigSection c = root.section("charge");
+  ChargeSpec& q = s.charge;
+  q.ore_count = static_cast<std::size_t>(c.get_int("ore_count", 10000, 0, 10000000));
+  q.ore_diameter_m = 1e-3 * c.get_double("ore_size_mm", 75.0, {0.0, 2000.0, true, false});
+  q.ball_count = static_cast<std::size_t>(c.get_int("ball_count", 0, 0, 10000000));
+  q.ball_diameter_m = 1e-3 * c.get_double("ball_size_mm", 100.0, {0.0, 2000.0, true, false});
+  if (q.ore_count + q.ball_count == 0) {
+    throw InputError(c.where("ore_count") + ": the charge is empty (ore_count + ball_count = 0)");
+  }
+  q.fill_method = c.get_string("fill", q.fill_method, {"packing", "factory"});
+  q.seed = static_cast<std::uint64_t>(c.get_int("seed", 1, 0));
+  s.ore_material = c.get_string("ore_material", s.ore_material);
+  s.ball_material = c.get_string("ball_material", s.ball_material);
+  q.packing_gap_fraction =
+      c.get_double("packing_gap", q.packing_gap_fraction, {0.0, 1.0, true, false});
+  q.packing_jitter_fraction =
+      c.get_double("packing_jitter", q.packing_jitter_fraction, {0.0, 1.0, false, true});
+  q.factory_rate_per_s =
+      c.get_double("factory_rate_per_s", q.factory_rate_per_s, io::Range::positive());
+  q.factory_height_m = c.get_double("factory_height_m", q.factory_height_m, {0.0, 100.0});
+  q.factory_speed_m_s = c.get_double("factory_speed_m_s", q.factory_speed_m_s, {0.0, 100.0});
+  q.settle_ke_per_kg =
+      c.get_double("settle_ke_j_per_kg", q.settle_ke_per_kg, io::Range::positive());
+  q.settle_max_time_s = c.get_double("settle_max_s", q.settle_max_time_s, {0.0, 1e4});
+  q.settle_min_time_s = c.get_double("settle_min_s", q.settle_min_time_s, {0.0, 1e4});
+
+  const RotatingFrame frame = RotatingFrame::from_config(root.section("speed"));
+  s.driven = frame.mode() == RotatingFrame::Mode::driven;
+  s.speed = s.driven ? OmegaSchedule::constant(frame.omega()) : frame.schedule();
+
+  s.simulation = read_simulation_settings(root.section("simulation"));
+  s.stale_rebuild_fraction =
+      root.section("simulation")
+          .get_double("stale_rebuild_fraction", s.stale_rebuild_fraction, {0.0, 1.0});
+  // Names must exist.
+  (void)s.materials.id(s.ore_material);
+  (void)s.materials.id(s.ball_material);
+  (void)s.materials.id(s.liner_material);
+  return s;
+}
+
+Mill::Mill(const MillSpec& spec) : spec_(spec) {
+  const ChargeSpec& q = spec_.charge;
+  if (q.ore_count + q.ball_count == 0) throw InputError("mill: the charge is empty");
+  if (q.ore_count > 0 && !(q.ore_diameter_m > 0.0 && std::isfinite(q.ore_diameter_m))) {
+    throw InputError("mill: ore diameter must be positive and finite");
+  }
+  if (q.ball_count > 0 && !(q.ball_diameter_m > 0.0 && std::isfinite(q.ball_diameter_m))) {
+    throw InputError("mill: ball diameter must be positive and finite");
+  }
+  if (q.fill_method != "packing" && q.fill_method != "factory") {
+    throw InputError("mill: fill method must be \"packing\" or \"factory\", got \"" +
+                     q.fill_method + "\"");
+  }
+  if (spec_.wall_type != "mesh" && spec_.wall_type != "cylinder") {
+    throw InputError("mill: wall type must be \"mesh\" or \"cylinder\", got \"" + spec_.wall_type +
+                     "\"");
+  }
+  if (spec_.periodic) throw InputError("mill: periodic slices are not available yet");
+  if (spec_.slice && !spec_.mesh_imported) spec_.drum.length_m = spec_.slice_length_m;
+  spec_.drum.validate("mill drum");
+
+  sim_ = std::make_unique<Simulation>(spec_.simulation, spec_.materials);
+  ore_ = sim_->materials().id(spec_.ore_material);
+  ball_ = sim_->materials().id(spec_.ball_material);
+  liner_ = sim_->materials().id(spec_.liner_material);
+
+  if (spec_.wall_type == "mesh") {
+    TriangleMesh mesh = spec_.mesh.empty() ? generate_drum_mesh(spec_.drum) : spec_.mesh;
+    if (spec_.mesh_imported) {
+      double rmax = 0.0;
+      for (const Vec3& v : mesh.vertices())
+        rmax = std::max(rmax, std::hypot(v.x, v.y));
+      double rmin = rmax;
+      for (const Vec3& v : mesh.vertices()) {
+        const double r = std::hypot(v.x, v.y);
+        if (r > 0.5 * rmax) rmin = std::min(rmin, r);
+      }
+      radius_ = rmax;
+      inner_radius_ = rmin;
+      length_ = mesh.bounds().extent().z;
+      volume_ = mesh.is_closed() ? std::abs(mesh.signed_volume()) : kPi * rmax * rmax * length_;
+    } else {
+      radius_ = 0.5 * spec_.drum.diameter_m;
+      inner_radius_ =
+          spec_.drum.lifters.count > 0 ? radius_ - spec_.drum.lifters.height_m : radius_;
+      length_ = spec_.drum.length_m;
+      volume_ = drum_volume(spec_.drum);
+    }
+    auto wall = std::make_unique<MeshDrumWall>(std::move(mesh), RotatingFrame(), liner_);
+    mesh_wall_ = wall.get();
+    wall_index_ = sim_->add_wall(std::move(wall));
+  } else {
+    radius_ = inner_radius_ = 0.5 * spec_.drum.diameter_m;
+    length_ = spec_.drum.length_m;
+    volume_ = kPi * radius_ * radius_ * length_;
+    auto wall = std::make_unique<CylinderWall>(radius_, liner_);
+    cylinder_wall_ = wall.get();
+    wall_index_ = sim_->add_wall(std::move(wall));
+    if (spec_.drum.end_walls) {
+      sim_->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, liner_));
+      sim_->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, length_}, Vec3{0, 0, -1}, liner_));
+    }
+  }
+  frame_ = RotatingFrame();  // at rest until fill() is done
+  sim_->set_pre_force_hook([this](Simulation&, double t) { hook(t); });
+
+  const std::vector<double> d = charge_diameters();
+  double solid = 0.0, mass = 0.0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    const double v = kPi * d[k] * d[k] * d[k] / 6.0;
+    solid += v;
+    mass += v * sim_->materials()[k < q.ore_count ? ore_ : ball_].density;
+  }
+  report_.method = q.fill_method;
+  report_.ore_count = q.ore_count;
+  report_.ball_count = q.ball_count;
+  report_.drum_volume_m3 = volume_;
+  report_.solid_volume_m3 = solid;
+  report_.solid_fraction = solid / volume_;
+  report_.bulk_fraction = solid / kNominalPacking / volume_;
+  report_.charge_mass_kg = mass;
+  if (report_.bulk_fraction > 1.0) {
+    refuse("its bulk volume exceeds the drum volume");
+  }
+}
+
+Mill::~Mill() = default;
+
+std::vector<double> Mill::charge_diameters() const {
+  std::vector<double> d(spec_.charge.ore_count, spec_.charge.ore_diameter_m);
+  d.insert(d.end(), spec_.charge.ball_count, spec_.charge.ball_diameter_m);
+  return d;
+}
+
+void Mill::refuse(const std::string& why) const {
+  std::ostringstream s;
+  s << "mill: the charge of " << spec_.charge.ore_count << " ore × "
+    << 1e3 * spec_.charge.ore_diameter_m << " mm and " << spec_.charge.ball_count << " balls × "
+    << 1e3 * spec_.charge.ball_diameter_m << " mm cannot fit: " << why << " (solid fill "
+    << pct(report_.solid_fraction) << ", bulk fill " << pct(report_.bulk_fraction) << " of "
+    << volume_ << " m³)";
+  throw InputError(s.str());
+}
+
+void Mill::hook(double engine_time) {
+  if (rotating_) {
+    const double t = engine_time - t0_;
+    if (control_) control_(*this, t);
+    frame_.set_time(t);
+  }
+  if (mesh_wall_ != nullptr) {
+    // The mill's frame is the master; the wall's own frame is driven and follows it.
+    mesh_wall_->motion().set_state(engine_time, frame_.angle(), frame_.omega());
+    const std::size_t n = sim_->particles().size();
+    const std::size_t stale = mesh_wall_->stale_queries();
+    stale_total_ += stale >= stale_seen_ ? stale - stale_seen_ : stale;
+    stale_seen_ = stale;
+    if (rotating_) queries_total_ += n;
+    if (static_cast<double>(stale) > spec_.stale_rebuild_fraction * static_cast<double>(n) ||
+        mesh_wall_->needs_rebuild()) {
+      sim_->request_rebuild();
+      stale_seen_ = 0;  // the rebuild clears the wall's counter
+      ++stale_rebuilds_;
+    }
+  } else if (cylinder_wall_ != nullptr) {
+    cylinder_wall_->set_angular_velocity(frame_.omega());
+  }
+}
+
+void Mill::fill() {
+  if (filled_) throw InputError("mill: fill() was already called");
+  const double t_start = sim_->time();
+  const std::uint64_t s0 = sim_->step_count();
+  if (spec_.charge.fill_method == "packing") {
+    fill_packing();
+  } else {
+    fill_factory();
+  }
+  settle(t_start);
+  report_.steps = sim_->step_count() - s0;
+  report_.inserted = sim_->particles().size();
+  filled_ = true;
+  t0_ = sim_->time();
+  frame_ = spec_.driven ? RotatingFrame() : RotatingFrame(spec_.speed);
+  if (spec_.driven) frame_.set_omega(spec_.speed.omega(0.0));
+  rotating_ = true;
+  stale_total_ = queries_total_ = stale_rebuilds_ = 0;
+}
+
+void Mill::fill_packing() {
+  const ChargeSpec& q = spec_.charge;
+  std::vector<double> d = charge_diameters();
+  const double dmax = *std::max_element(d.begin(), d.end());
+  const double gap = q.packing_gap_fraction * dmax;
+  const double a = dmax + gap;  // lattice spacing
+  const double jitter = 0.5 * q.packing_jitter_fraction * gap;
+  // Sites inside the lifter-top circle, clear of the end walls by a margin.
+  const double margin = 0.5 * gap;
+  const double rho_max = inner_radius_ - 0.5 * dmax - margin - jitter;
+  const double z_lo = 0.5 * dmax + margin + jitter, z_hi = length_ - 0.5 * dmax - margin - jitter;
+  if (!(rho_max > 0.0) || !(z_hi >= z_lo)) refuse("the drum is smaller than one sphere");
+  struct Site {
+    double x, y, z;
+  };
+  std::vector<Site> sites;
+  const int nr = static_cast<int>(std::floor(rho_max / a));
+  const int nz = static_cast<int>(std::floor((z_hi - z_lo) / a)) + 1;
+  for (int iy = -nr; iy <= nr; ++iy) {
+    for (int ix = -nr; ix <= nr; ++ix) {
+      const double x = ix * a, y = iy * a;
+      if (x * x + y * y > rho_max * rho_max) continue;
+      for (int iz = 0; iz < nz; ++iz)
+        sites.push_back({x, y, z_lo + iz * a});
+    }
+  }
+  if (sites.size() < d.size()) {
+    std::ostringstream s;
+    s << "the packing lattice holds " << sites.size() << " spheres inside the lifter tops, "
+      << d.size() << " requested";
+    refuse(s.str());
+  }
+  // Bottom first (the loop order already sorts by y, then x, then z).
+  SplitMix rng(q.seed);
+  // Which sites get balls: a seeded shuffle of the kinds over the first d.size() sites.
+  std::vector<int> kind = shuffled_kinds(d, q.ore_count, ore_, ball_, rng);
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    const Site& s = sites[k];
+    ParticleSpec p;
+    p.position = {s.x + rng.uniform(-jitter, jitter), s.y + rng.uniform(-jitter, jitter),
+                  s.z + rng.uniform(-jitter, jitter)};
+    p.radius = 0.5 * d[k];
+    p.material = kind[k];
+    sim_->add_particle(p);
+  }
+}
+
+void Mill::fill_factory() {
+  const ChargeSpec& q = spec_.charge;
+  std::vector<double> d = charge_diameters();
+  const double dmax = *std::max_element(d.begin(), d.end());
+  SplitMix rng(q.seed);
+  std::vector<int> kind = shuffled_kinds(d, q.ore_count, ore_, ball_, rng);
+  const double margin = 0.05 * dmax;
+  const double rho_max = inner_radius_ - 0.5 * dmax - margin;
+  const double height = q.factory_height_m > 0.0 ? q.factory_height_m : 3.0 * dmax;
+  const double y_hi = rho_max, y_lo = rho_max - height;
+  const double z_lo = 0.5 * dmax + margin, z_hi = length_ - 0.5 * dmax - margin;
+  if (!(rho_max > 0.0) || !(z_hi > z_lo) || !(y_lo > -rho_max)) {
+    refuse("the factory region near the roof is smaller than one sphere");
+  }
+  sim_->initialize();
+  const double dt = sim_->time_step();
+  // Insert in batches every `interval` so that a batch falls clear (one diameter) before
+  // the next one arrives in the same region; batch size from the rate.
+  const double fall = std::sqrt(2.0 * (height + dmax) / 9.81);
+  const double interval = std::max(dt, fall);
+  const std::size_t batch =
+      std::max<std::size_t>(1, static_cast<std::size_t>(q.factory_rate_per_s * interval));
+  std::size_t next = 0;
+  int failed_rounds = 0;
+  while (next < d.size()) {
+    // Candidates: random points in the slab; accept those clear of every particle.
+    const ParticleData& p = sim_->particles();
+    std::vector<std::size_t> near;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.y[i] + p.radius[i] > y_lo - dmax) near.push_back(i);
+    std::vector<ParticleSpec> placed;
+    const std::size_t want = std::min(batch, d.size() - next);
+    const std::size_t tries = 30 * want;
+    for (std::size_t t = 0; t < tries && placed.size() < want; ++t) {
+      const double r = 0.5 * d[next + placed.size()];
+      Vec3 c{rng.uniform(-rho_max, rho_max), rng.uniform(y_lo, y_hi), rng.uniform(z_lo, z_hi)};
+      if (c.x * c.x + c.y * c.y > (inner_radius_ - r - margin) * (inner_radius_ - r - margin)) {
+        continue;
+      }
+      bool clear = true;
+      for (const std::size_t i : near) {
+        const Vec3 e = c - p.position(i);
+        const double s = r + p.radius[i] + margin;
+        if (dot(e, e) < s * s) {
+          clear = false;
+          break;
+        }
+      }
+      for (const ParticleSpec& o : placed) {
+        if (!clear) break;
+        const Vec3 e = c - o.position;
+        const double s = r + o.radius + margin;
+        if (dot(e, e) < s * s) clear = false;
+      }
+      if (!clear) continue;
+      ParticleSpec n;
+      n.position = c;
+      n.velocity = {0.0, -q.factory_speed_m_s, 0.0};
+      n.radius = r;
+      placed.push_back(n);
+    }
+    for (std::size_t k = 0; k < placed.size(); ++k) {
+      placed[k].material = kind[next + k];
+      sim_->add_particle(placed[k]);
+    }
+    next += placed.size();
+    failed_rounds = placed.empty() ? failed_rounds + 1 : 0;
+    if (failed_rounds > 50 || sim_->time() > 10.0 * spec_.charge.settle_max_time_s + 60.0) {
+      std::ostringstream s;
+      s << "the factory placed " << next << " of " << d.size()
+        << " spheres; the region near the roof stays full";
+      refuse(s.str());
+    }
+    if (next < d.size()) {
+      const auto steps = static_cast<std::uint64_t>(std::ceil(interval / dt));
+      sim_->step(steps);
+    }
+  }
+}
+
+void Mill::settle(double t_start) {
+  const ChargeSpec& q = spec_.charge;
+  sim_->initialize();
+  const double dt = sim_->time_step();
+  const auto chunk = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / dt));
+  const double t_min = sim_->time() + q.settle_min_time_s;
+  const double t_max = sim_->time() + q.settle_max_time_s;
+  report_.settled = false;
+  while (true) {
+    const double ke = sim_->kinetic_energy();
+    if (sim_->time() >= t_min && ke < q.settle_ke_per_kg * report_.charge_mass_kg) {
+      report_.settled = true;
+      break;
+    }
+    if (sim_->time() >= t_max) break;
+    sim_->step(chunk);
+  }
+  report_.kinetic_energy_j = sim_->kinetic_energy();
+  report_.settle_time_s = sim_->time() - t_start;
+}
+
+void Mill::advance(std::uint64_t steps) {
+  if (!filled_) throw InputError("mill: call fill() before turning the drum");
+  sim_->step(steps);
+}
+
+void Mill::rotate(double duration_s, double sample_every_s) {
+  if (!filled_) throw InputError("mill: call fill() before turning the drum");
+  if (!(duration_s >= 0.0) || !(sample_every_s > 0.0)) {
+    throw InputError("mill: rotate needs a duration ≥ 0 and a positive sample interval");
+  }
+  sim_->initialize();
+  const double dt = sim_->time_step();
+  const auto every = std::max<std::uint64_t>(1, std::llround(sample_every_s / dt));
+  const auto total = static_cast<std::uint64_t>(std::llround(duration_s / dt));
+  for (std::uint64_t done = 0; done < total;) {
+    const std::uint64_t n = std::min(every, total - done);
+    sim_->step(n);
+    done += n;
+    history_.push_back(sample());
+  }
+}
+
+void Mill::set_omega(double omega_rad_s) {
+  if (!std::isfinite(omega_rad_s)) throw InputError("mill: ω must be finite");
+  if (frame_.mode() != RotatingFrame::Mode::driven) {
+    RotatingFrame driven;
+    driven.set_state(frame_.time(), frame_.angle(), omega_rad_s);
+    frame_ = driven;
+  }
+  frame_.set_omega(omega_rad_s);
+  spec_.driven = true;
+}
+
+double Mill::omega() const {
+  return frame_.omega();
+}
+double Mill::drum_angle_rad() const {
+  return frame_.angle();
+}
+double Mill::time_s() const {
+  return rotating_ ? sim_->time() - t0_ : 0.0;
+}
+
+double Mill::drum_torque_z_n_m() const {
+  double t = 0.0;
+  for (std::size_t w = wall_index_; w < sim_->wall_count(); ++w)
+    t -= sim_->wall_load(w).torque.z;
+  return t;
+}
+
+double Mill::drum_power_w() const {
+  double p = 0.0;
+  for (std::size_t w = wall_index_; w < sim_->wall_count(); ++w)
+    p += sim_->wall_load(w).power;
+  return p;
+}
+
+double Mill::power_mismatch_w() const {
+  return drum_power_w() - drum_torque_z_n_m() * omega();
+}
+
+MillSample Mill::sample() const {
+  MillSample s;
+  s.time_s = time_s();
+  s.angle_rad = drum_angle_rad();
+  s.omega_rad_s = omega();
+  s.torque_z_n_m = drum_torque_z_n_m();
+  s.power_w = drum_power_w();
+  s.kinetic_energy_j = sim_->kinetic_energy();
+  return s;
+}
+
+ChargeState Mill::charge_state() const {
+  const ParticleData& p = sim_->particles();
+  ChargeState c;
+  const std::size_t n = p.size();
+  if (n == 0) return c;
+  double m = 0.0, shell = 0.0, above = 0.0, over = 0.0, speed = 0.0;
+  Vec3 cm;
+  const double band = (radius_ - inner_radius_);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 x = p.position(i);
+    m += p.mass[i];
+    cm += p.mass[i] * x;
+    const bool at_shell = std::hypot(x.x, x.y) > radius_ - band - 2.0 * p.radius[i];
+    shell += at_shell ? 1.0 : 0.0;
+    above += x.y > 0.0 ? 1.0 : 0.0;
+    over += at_shell && x.y > 0.0 ? 1.0 : 0.0;
+    speed += norm(p.velocity(i));
+  }
+  c.centre_of_mass = cm * (1.0 / m);
+  c.fraction_at_shell = shell / n;
+  c.fraction_above_axis = above / n;
+  c.fraction_riding_over_top = over / n;
+  c.mean_speed_m_s = speed / n;
+  return c;
+}
+
+const TriangleMesh* Mill::mesh() const {
+  return mesh_wall_ != nullptr ? &mesh_wall_->mesh() : nullptr;
+}
+
+}  // namespace sagmill::dem
