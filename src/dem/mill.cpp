@@ -486,21 +486,20 @@ double Mill::time_s() const {
 }
 
 double Mill::drum_torque_z_n_m() const {
-  double t = 0.0;
-  for (std::size_t w = wall_index_; w < sim_->wall_count(); ++w)
-    t -= sim_->wall_load(w).torque.z;
-  return t;
+  // The drum wall only: the cylinder's end planes (if any) stand still and take no power.
+  return -sim_->wall_load(wall_index_).torque.z;
 }
 
 double Mill::drum_power_w() const {
-  double p = 0.0;
-  for (std::size_t w = wall_index_; w < sim_->wall_count(); ++w)
-    p += sim_->wall_load(w).power;
-  return p;
+  return drum_torque_z_n_m() * omega();
+}
+
+double Mill::contact_power_w() const {
+  return sim_->wall_load(wall_index_).power;
 }
 
 double Mill::power_mismatch_w() const {
-  return drum_power_w() - drum_torque_z_n_m() * omega();
+  return contact_power_w() - drum_power_w();
 }
 
 MillSample Mill::sample() const {

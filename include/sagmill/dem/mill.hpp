@@ -12,8 +12,9 @@
 //
 // Conventions (sagmill's): drum axis z from 0 to L through the origin, gravity −y, ω > 0
 // turns the drum counter-clockwise seen from +z. Torque and power are those the drive puts
-// into the charge: T_z = −(torque of the particles on the drum about z), P = Σ F·v_wall =
-// T_z·ω (equal up to round-off; see docs/drum.md §9).
+// into the charge: T_z = −(torque of the particles on the drum about z, rolling couples
+// included), P = T_z·ω. The contact power Σ F·v_wall equals T_z·ω up to round-off when
+// there is no rolling resistance (it misses the rolling couples' work; docs/drum.md §9).
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -133,7 +134,7 @@ struct MillSample {
   double angle_rad = 0.0;
   double omega_rad_s = 0.0;
   double torque_z_n_m = 0.0;  ///< drive torque about the axis
-  double power_w = 0.0;       ///< Σ F·v_wall (drive → charge)
+  double power_w = 0.0;       ///< T_z·ω (drive → charge)
   double kinetic_energy_j = 0.0;
 };
 
@@ -170,8 +171,12 @@ class Mill {
   /// Time since the start of rotation (s).
   double time_s() const;
   double drum_torque_z_n_m() const;
+  /// Drive power T_z·ω (W).
   double drum_power_w() const;
-  /// Σ F·v over the drum's contacts minus T_z·ω (a consistency check, ≈ 0).
+  /// Σ F_wall→particle · v_wall over the drum's contacts (W).
+  double contact_power_w() const;
+  /// contact_power_w() − drum_power_w(): −ω × the rolling couples on the drum (0 without
+  /// rolling resistance, up to round-off).
   double power_mismatch_w() const;
   MillSample sample() const;
   const std::vector<MillSample>& history() const { return history_; }
