@@ -252,8 +252,8 @@ void Mill::refuse(const std::string& why) const {
 void Mill::hook(double engine_time) {
   if (rotating_) {
     const double t = engine_time - t0_;
-    if (control_) control_(*this, t);
-    frame_.set_time(t);
+    frame_.set_time(t);                // θ advances with the ω held over the last step
+    if (control_) control_(*this, t);  // then the caller may pick ω for the next one
   }
   if (mesh_wall_ != nullptr) {
     // The mill's frame is the master; the wall's own frame is driven and follows it.
@@ -355,12 +355,10 @@ void Mill::fill_factory() {
   if (!(rho_max > 0.0) || !(z_hi > z_lo) || !(y_lo > -rho_max)) {
     refuse("the factory region near the roof is smaller than one sphere");
   }
-  sim_->initialize();
-  const double dt = sim_->time_step();
   // Insert in batches every `interval` so that a batch falls clear (one diameter) before
   // the next one arrives in the same region; batch size from the rate.
   const double fall = std::sqrt(2.0 * (height + dmax) / 9.81);
-  const double interval = std::max(dt, fall);
+  const double interval = fall;
   const std::size_t batch =
       std::max<std::size_t>(1, static_cast<std::size_t>(q.factory_rate_per_s * interval));
   std::size_t next = 0;
@@ -414,8 +412,9 @@ void Mill::fill_factory() {
         << " spheres; the region near the roof stays full";
       refuse(s.str());
     }
-    if (next < d.size()) {
-      const auto steps = static_cast<std::uint64_t>(std::ceil(interval / dt));
+    if (next < d.size() && next > 0) {
+      sim_->initialize();
+      const auto steps = static_cast<std::uint64_t>(std::ceil(interval / sim_->time_step()));
       sim_->step(steps);
     }
   }

@@ -1,0 +1,182 @@
+// Filling a mill: packing and factory, fill report against closed forms, determinism,
+// mixed charges, zero power at rest, and the drum power identity Σ F·v_wall = T_z·ω.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mill_test_util.hpp"
+#include "sagmill/dem/mesh_drum_wall.hpp"
+#include "sagmill/io/error.hpp"
+
+namespace sagmill::dem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void expect_inside_and_apart(const Mill& m) {
+  const ParticleData& p = m.simulation().particles();
+  double worst_pair = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double rho = std::hypot(p.x[i], p.y[i]);
+    EXPECT_LT(rho, m.radius_m()) << i;
+    EXPECT_GT(p.z[i], 0.0);
+    EXPECT_LT(p.z[i], m.length_m());
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const double d = norm(p.position(i) - p.position(j));
+      worst_pair = std::max(worst_pair, (p.radius[i] + p.radius[j] - d) / p.radius[i]);
+    }
+  }
+  EXPECT_LT(worst_pair, 0.05);  // settled contacts only (overlap < 5 % of a radius)
+}
+
+TEST(MillFill, PackingSettlesAndReportsTheFillFraction) {
+  Mill m(test::small_mill());
+  m.fill();
+  const FillReport r = m.fill_report();
+  const DrumParameters d = m.spec().drum;
+  const double solid = 150 * kPi * std::pow(0.04, 3) / 6.0;
+  EXPECT_EQ(r.inserted, 150u);
+  EXPECT_EQ(r.method, "packing");
+  EXPECT_NEAR(r.drum_volume_m3, drum_volume(d), 1e-12);
+  EXPECT_NEAR(r.solid_volume_m3, solid, 1e-12);
+  EXPECT_NEAR(r.solid_fraction, solid / drum_volume(d), 1e-12);
+  EXPECT_NEAR(r.bulk_fraction, solid / 0.6 / drum_volume(d), 1e-12);
+  EXPECT_NEAR(r.charge_mass_kg, 2678.0 * solid, 1e-9);
+  EXPECT_TRUE(r.settled);
+  EXPECT_LT(r.kinetic_energy_j, 1e-3 * r.charge_mass_kg);
+  expect_inside_and_apart(m);
+  // At rest the charge lies in the bottom: centre of mass below the axis, near x = 0.
+  const ChargeState c = m.charge_state();
+  EXPECT_LT(c.centre_of_mass.y, -0.3);
+  EXPECT_LT(std::abs(c.centre_of_mass.x), 0.05);
+  EXPECT_NE(m.mesh(), nullptr);
+}
+
+TEST(MillFill, SameSeedSameChargeBitForBit) {
+  MillSpec s = test::small_mill(60);
+  s.charge.settle_max_time_s = 0.3;
+  Mill a(s), b(s);
+  a.fill();
+  b.fill();
+  s.charge.seed = 8;
+  Mill c(s);
+  c.fill();
+  const ParticleData &pa = a.simulation().particles(), &pb = b.simulation().particles();
+  bool differs = false;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    const std::size_t j = a.simulation().index_of(i), k = b.simulation().index_of(i);
+    EXPECT_EQ(pa.x[j], pb.x[k]);
+    EXPECT_EQ(pa.y[j], pb.y[k]);
+    EXPECT_EQ(pa.z[j], pb.z[k]);
+    const std::size_t l = c.simulation().index_of(i);
+    differs = differs || pa.x[j] != c.simulation().particles().x[l];
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(MillFill, FactoryInsertsNearTheRoofWithoutOverlapAndSettles) {
+  MillSpec s = test::small_mill(80);
+  s.charge.fill_method = "factory";
+  s.charge.factory_rate_per_s = 400.0;
+  Mill m(s);
+  m.fill();
+  const FillReport r = m.fill_report();
+  EXPECT_EQ(r.inserted, 80u);
+  EXPECT_EQ(r.method, "factory");
+  // Rate-limited: 80 particles at 400/s need at least 0.2 s of insertion.
+  EXPECT_GT(r.settle_time_s, 0.2);
+  EXPECT_TRUE(r.settled);
+  expect_inside_and_apart(m);
+  EXPECT_LT(m.charge_state().centre_of_mass.y, -0.3);
+}
+
+TEST(MillFill, MixedChargeHasTheBallsAsked) {
+  MillSpec s = test::small_mill(100);
+  s.charge.ball_count = 12;
+  s.charge.ball_diameter_m = 0.03;
+  s.charge.settle_max_time_s = 0.2;
+  s.charge.settle_min_time_s = 0.0;
+  Mill m(s);
+  m.fill();
+  const ParticleData& p = m.simulation().particles();
+  int balls = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.material[i] == m.ball_material()) {
+      ++balls;
+      EXPECT_DOUBLE_EQ(p.radius[i], 0.015);
+      EXPECT_NEAR(p.mass[i], 7850.0 * kPi * std::pow(0.03, 3) / 6.0, 1e-9);
+    } else {
+      EXPECT_DOUBLE_EQ(p.radius[i], 0.02);
+    }
+  }
+  EXPECT_EQ(balls, 12);
+  EXPECT_EQ(m.fill_report().ball_count, 12u);
+}
+
+TEST(MillFill, AtZeroSpeedThePowerIsZero) {
+  MillSpec s = test::small_mill(100);
+  s.speed = OmegaSchedule::constant(0.0);
+  Mill m(s);
+  m.fill();
+  m.rotate(0.2, 0.01);
+  ASSERT_FALSE(m.history().empty());
+  for (const MillSample& x : m.history()) {
+    EXPECT_EQ(x.power_w, 0.0);
+    EXPECT_EQ(x.omega_rad_s, 0.0);
+  }
+  EXPECT_EQ(m.contact_power_w(), 0.0);
+  EXPECT_GT(m.simulation().wall_contact_count(), 0u);  // the charge does press on the drum
+}
+
+TEST(MillFill, ContactPowerEqualsTorqueTimesOmegaWithoutRollingResistance) {
+  MillSpec s = test::small_mill(100);
+  s.materials = test::table1(test::pair(0.5, 0.5, 0.0));
+  s.simulation.model.rolling = "none";
+  s.speed = OmegaSchedule::ramp(0.0, 3.0, 0.0, 0.2);
+  Mill m(s);
+  m.fill();
+  double worst = 0.0, largest = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    m.advance(20);
+    worst = std::max(worst, std::abs(m.power_mismatch_w()));
+    largest = std::max(largest, std::abs(m.drum_power_w()));
+  }
+  EXPECT_GT(largest, 1.0);  // watts: the drum does drive the charge
+  EXPECT_LT(worst, 1e-9 * largest);
+  EXPECT_GT(m.drum_angle_rad(), 0.0);
+}
+
+TEST(MillFill, CallerDrivesTheSpeedStepByStep) {
+  MillSpec s = test::small_mill(60);
+  s.charge.settle_max_time_s = 0.2;
+  s.charge.settle_min_time_s = 0.0;
+  s.driven = true;
+  s.speed = OmegaSchedule::constant(0.0);
+  Mill m(s);
+  m.fill();
+  EXPECT_EQ(m.omega(), 0.0);
+  // A controller ramps ω by 1 rad/s² from the hook.
+  m.set_control_hook([](Mill& mill, double t) { mill.set_omega(1.0 * t); });
+  const double dt = m.simulation().time_step();
+  m.advance(1000);
+  const double t = m.time_s();
+  EXPECT_NEAR(t, 1000 * dt, 1e-9);
+  EXPECT_NEAR(m.omega(), t, 1e-12);
+  // θ = ∫ ω dt of the held-per-step ω: between the exact t²/2 and t²/2 − t·dt.
+  EXPECT_LE(m.drum_angle_rad(), 0.5 * t * t + 1e-12);
+  EXPECT_GE(m.drum_angle_rad(), 0.5 * t * t - t * dt - 1e-12);
+}
+
+TEST(MillFill, FillTwiceOrTurnBeforeFillingIsAnError) {
+  MillSpec s = test::small_mill(20);
+  s.charge.settle_max_time_s = 0.0;
+  s.charge.settle_min_time_s = 0.0;
+  Mill m(s);
+  EXPECT_THROW(m.advance(1), InputError);
+  m.fill();
+  EXPECT_THROW(m.fill(), InputError);
+  EXPECT_THROW(m.rotate(-1.0, 0.01), InputError);
+}
+
+}  // namespace
+}  // namespace sagmill::dem
