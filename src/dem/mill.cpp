@@ -451,7 +451,9 @@ void Mill::rotate(double duration_s, double sample_every_s) {
   if (!(duration_s >= 0.0) || !(sample_every_s > 0.0)) {
     throw InputError("mill: rotate needs a duration ≥ 0 and a positive sample interval");
   }
-  sim_->initialize();
+  // (initialize() again would force a rebuild and reorder: results would then depend on
+  // how a run is cut into rotate() calls.)
+  if (!(sim_->time_step() > 0.0)) sim_->initialize();
   const double dt = sim_->time_step();
   const auto every = std::max<std::uint64_t>(1, std::llround(sample_every_s / dt));
   const auto total = static_cast<std::uint64_t>(std::llround(duration_s / dt));
