@@ -312,6 +312,8 @@ void Simulation::pair_forces(double dt) {
   PairReaction* reaction = nl_.reaction.data();
   const std::uint32_t* reaction_index = nl_.reaction_index.data();
   const KernelPos* pos = kpos_.data();
+  const std::size_t nslots = nl_.pair_count();
+  constexpr std::size_t kPrefetch = 8;
   const KernelDyn* dyn = kdyn_.data();
   const std::int32_t* mat = p_.material.data();
   double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
@@ -327,6 +329,14 @@ void Simulation::pair_forces(double dt) {
       const PairCoefficients* row = table + static_cast<std::size_t>(mat[i]) * nm;
       Vec3 f{}, t{};
       for (std::uint32_t s = off[i]; s < off[i + 1]; ++s) {
+        // Partners of particles a few slots ahead are not in cache yet at 1e5+ particles:
+        // fetch them while this contact is being computed.
+        if (s + kPrefetch < nslots) {
+          const std::uint32_t ahead = nbr[s + kPrefetch];
+          __builtin_prefetch(&pos[ahead]);
+          __builtin_prefetch(&dyn[ahead]);
+          __builtin_prefetch(&reaction[reaction_index[s + kPrefetch]], 1);
+        }
         const std::uint32_t j = nbr[s];
         const KernelPos& pj = pos[j];
         const Vec3 d{xi.x - pj.x, xi.y - pj.y, xi.z - pj.z};
