@@ -6,12 +6,13 @@
 
 #include <cstddef>
 
+#include "sagmill/dem/simulation.hpp"
+
 namespace sagmill::dem::detail {
 
 constexpr std::size_t kChunk = 256;
-// Below this many particles a loop runs on one thread: waking a team costs more than
-// the work, and much more on a loaded machine.
-constexpr long kParallelMin = 2048;
+// Below this many particles a loop runs on one thread (see simulation.hpp).
+constexpr long kParallelMin = static_cast<long>(kSerialBelow);
 
 inline std::size_t chunk_count(std::size_t n) {
   return (n + kChunk - 1) / kChunk;
@@ -24,7 +25,7 @@ inline std::size_t chunk_count(std::size_t n) {
 template <class F>
 void for_each_chunk(std::size_t n, F&& f) {
   const auto chunks = static_cast<long>(chunk_count(n));
-#pragma omp parallel for schedule(static) if (chunks > 1)
+#pragma omp parallel for schedule(static) if (static_cast <long>(n) >= kParallelMin)
   for (long c = 0; c < chunks; ++c) {
     const std::size_t begin = static_cast<std::size_t>(c) * kChunk;
     const std::size_t end = begin + kChunk < n ? begin + kChunk : n;

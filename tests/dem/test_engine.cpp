@@ -320,10 +320,11 @@ TEST(Determinism, BitIdenticalForOneAndTwoThreads) {
     auto sim = std::make_unique<Simulation>(s, table1(pair(0.5, 0.5, 0.05)));
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (int i = 0; i < 12; ++i) {
-      for (int j = 0; j < 12; ++j) {
-        for (int k = 0; k < 12; ++k) {
-          sim->add_particle({{0.062 * (i - 5.5), 0.062 * (j - 5.5), 0.062 * (k - 5.5)},
+    // 13³ = 2197 spheres: above kSerialBelow, so the loops really run on two threads.
+    for (int i = 0; i < 13; ++i) {
+      for (int j = 0; j < 13; ++j) {
+        for (int k = 0; k < 13; ++k) {
+          sim->add_particle({{0.062 * (i - 6), 0.062 * (j - 6), 0.062 * (k - 6)},
                              {u(rng), u(rng), u(rng)},
                              {},
                              0.03 + 0.002 * u(rng),
@@ -332,8 +333,9 @@ TEST(Determinism, BitIdenticalForOneAndTwoThreads) {
       }
     }
     sim->add_wall(
-        std::make_unique<BoxWall>(Vec3{-0.375, -0.375, -0.375}, Vec3{0.375, 1.0, 0.375}, kLiner));
-    sim->add_wall(std::make_unique<CylinderWall>(0.514, kLiner));
+        std::make_unique<BoxWall>(Vec3{-0.406, -0.406, -0.406}, Vec3{0.406, 1.0, 0.406}, kLiner));
+    sim->add_wall(std::make_unique<CylinderWall>(0.558, kLiner));
+    EXPECT_GT(sim->particles().size(), kSerialBelow);
     sim->step(300);
     EXPECT_GT(sim->neighbor_rebuilds(), 2u);
     EXPECT_GT(sim->reorders(), 1u);

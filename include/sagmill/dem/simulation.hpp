@@ -22,6 +22,10 @@ class ConfigSection;
 
 namespace sagmill::dem {
 
+/// Loops over fewer particles than this run on one thread: waking an OpenMP team costs
+/// more than the work (and far more on a loaded machine). Results do not depend on it.
+inline constexpr std::size_t kSerialBelow = 2048;
+
 struct SimulationSettings {
   Vec3 gravity{0.0, -9.81, 0.0};  ///< m/s²; the toolkit's convention is gravity along -y
   /// Time step (s); 0 picks rayleigh_fraction × the smallest particle Rayleigh time.
