@@ -59,7 +59,7 @@ struct ParticleSpec {
   int material = 0;
 };
 
-/// Loads a wall carries, accumulated over its contacts in particle order.
+/// Loads a wall carries, accumulated over its contacts in a fixed (particle) order.
 struct WallLoad {
   Vec3 force;          ///< force the particles exert on the wall (N)
   Vec3 torque;         ///< torque of that force about the origin, plus rolling reactions (N m)
@@ -115,7 +115,7 @@ class Simulation {
   const SimulationSettings& settings() const { return settings_; }
   const ContactModel& contact_model() const { return model_; }
 
-  // --- measurements (all sums in particle-index order: thread-count independent) ------
+  // --- measurements (sums in a fixed particle/chunk order: thread-count independent) -
   const WallLoad& wall_load(std::size_t index) const { return wall_loads_.at(index); }
   double translational_kinetic_energy() const;
   double rotational_kinetic_energy() const;
