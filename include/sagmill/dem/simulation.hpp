@@ -22,6 +22,10 @@ class ConfigSection;
 
 namespace sagmill::dem {
 
+/// Loops over fewer particles than this run on one thread: waking an OpenMP team costs
+/// more than the work (and far more on a loaded machine). Results do not depend on it.
+inline constexpr std::size_t kSerialBelow = 2048;
+
 struct SimulationSettings {
   Vec3 gravity{0.0, -9.81, 0.0};  ///< m/s²; the toolkit's convention is gravity along -y
   /// Time step (s); 0 picks rayleigh_fraction × the smallest particle Rayleigh time.
@@ -55,7 +59,7 @@ struct ParticleSpec {
   int material = 0;
 };
 
-/// Loads a wall carries, accumulated over its contacts in particle order.
+/// Loads a wall carries, accumulated over its contacts in a fixed (particle) order.
 struct WallLoad {
   Vec3 force;          ///< force the particles exert on the wall (N)
   Vec3 torque;         ///< torque of that force about the origin, plus rolling reactions (N m)
@@ -111,7 +115,7 @@ class Simulation {
   const SimulationSettings& settings() const { return settings_; }
   const ContactModel& contact_model() const { return model_; }
 
-  // --- measurements (all sums in particle-index order: thread-count independent) ------
+  // --- measurements (sums in a fixed particle/chunk order: thread-count independent) -
   const WallLoad& wall_load(std::size_t index) const { return wall_loads_.at(index); }
   double translational_kinetic_energy() const;
   double rotational_kinetic_energy() const;
