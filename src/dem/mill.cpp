@@ -48,6 +48,31 @@ std::vector<int> shuffled_kinds(std::vector<double>& d, std::size_t ore_count, i
   return kind;
 }
 
+// A flat end plate of the cylinder drum, z = z0 with normal ±z into the drum, turning with
+// the drum: wall velocity ω ẑ × r at the contact point.
+class EndPlate : public Wall {
+ public:
+  EndPlate(double z0, double normal_z, double radius, int material, const double* omega)
+      : z0_(z0), nz_(normal_z), radius_(radius), material_(material), omega_(omega) {}
+  int material() const override { return material_; }
+  void find_contacts(std::size_t, const Vec3& c, double r,
+                     std::vector<WallContact>& out) const override {
+    const double s = (c.z - z0_) * nz_;
+    if (!(s < r) || !(s > -r) || std::hypot(c.x, c.y) > radius_) return;
+    WallContact w;
+    w.normal = {0.0, 0.0, nz_};
+    w.point = {c.x, c.y, z0_};
+    w.overlap = r - s;
+    w.wall_velocity = {-*omega_ * c.y, *omega_ * c.x, 0.0};
+    out.push_back(w);
+  }
+
+ private:
+  double z0_, nz_, radius_;
+  int material_;
+  const double* omega_;
+};
+
 std::string pct(double f) {
   std::ostringstream s;
   s.precision(3);
@@ -204,8 +229,8 @@ Mill::Mill(const MillSpec& spec) : spec_(spec) {
     cylinder_wall_ = wall.get();
     wall_index_ = sim_->add_wall(std::move(wall));
     if (spec_.drum.end_walls) {
-      sim_->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, liner_));
-      sim_->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, length_}, Vec3{0, 0, -1}, liner_));
+      sim_->add_wall(std::make_unique<EndPlate>(0.0, 1.0, radius_, liner_, &plate_omega_));
+      sim_->add_wall(std::make_unique<EndPlate>(length_, -1.0, radius_, liner_, &plate_omega_));
     }
   }
   frame_ = RotatingFrame();  // at rest until fill() is done
@@ -271,6 +296,7 @@ void Mill::hook(double engine_time) {
     }
   } else if (cylinder_wall_ != nullptr) {
     cylinder_wall_->set_angular_velocity(frame_.omega());
+    plate_omega_ = frame_.omega();
   }
 }
 
@@ -487,8 +513,10 @@ double Mill::time_s() const {
 }
 
 double Mill::drum_torque_z_n_m() const {
-  // The drum wall only: the cylinder's end planes (if any) stand still and take no power.
-  return -sim_->wall_load(wall_index_).torque.z;
+  double t = 0.0;  // the drum wall and, for the cylinder, its end plates
+  for (std::size_t w = wall_index_; w < sim_->wall_count(); ++w)
+    t -= sim_->wall_load(w).torque.z;
+  return t;
 }
 
 double Mill::drum_power_w() const {
@@ -496,7 +524,10 @@ double Mill::drum_power_w() const {
 }
 
 double Mill::contact_power_w() const {
-  return sim_->wall_load(wall_index_).power;
+  double p = 0.0;
+  for (std::size_t w = wall_index_; w < sim_->wall_count(); ++w)
+    p += sim_->wall_load(w).power;
+  return p;
 }
 
 double Mill::power_mismatch_w() const {

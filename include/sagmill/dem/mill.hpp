@@ -216,6 +216,7 @@ class Mill {
   MeshDrumWall* mesh_wall_ = nullptr;
   CylinderWall* cylinder_wall_ = nullptr;
   std::size_t wall_index_ = 0;
+  double plate_omega_ = 0.0;  // ω of the cylinder's end plates
   RotatingFrame frame_;
   bool rotating_ = false;
   bool filled_ = false;
