@@ -9,3 +9,8 @@ if(SAGMILL_DEM_VALIDATION_TESTS)
   sagmill_add_gtest(validate_dem SOURCES ${SAGMILL_DEM_VALIDATION_TESTS} DEPS sagmill::dem
                     LABELS validation)
 endif()
+# Long studies of the drum (label slow: `ctest -L slow`, kept out of CI).
+file(GLOB SAGMILL_DEM_SLOW_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/slow_*.cpp)
+if(SAGMILL_DEM_SLOW_TESTS)
+  sagmill_add_gtest(slow_dem SOURCES ${SAGMILL_DEM_SLOW_TESTS} DEPS sagmill::dem LABELS slow)
+endif()

@@ -1,0 +1,111 @@
+// Throughput of the whole engine step in the full default drum: the paper's Φ6 × 4 m drum
+// with 24 lifters (data/drum/paper-drum.toml defaults, MeshDrumWall), 10,000 × 75 mm Table 1
+// ore (e = 0.5, μ = 0.5, CDT rolling μ_r = 0.05, the wall with the same properties as in
+// scripts/liggghts/drum.in), dt = 2.7e-4 s, turning at 1.5 rad/s in steady state.
+//
+// The charge is filled (packing), settled and turned for `SAGMILL_BENCH_SPINUP_S` (default
+// 4 s) once, then copied for each run. Options before the benchmark flags:
+//   --export_stl=FILE   write the default drum mesh as ASCII STL (for LIGGGHTS) and exit
+//   build/tests/bench/bench_drum --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "sagmill/dem/mesh_drum_wall.hpp"
+#include "sagmill/dem/mesh_io.hpp"
+#include "sagmill/dem/mill.hpp"
+
+namespace {
+
+using namespace sagmill::dem;
+
+MillSpec drum_spec() {
+  MillSpec s;  // DrumParameters defaults = data/drum/paper-drum.toml
+  MaterialTable t;
+  t.add({"ore", 2678.0, 2.3e7, 0.3});
+  t.add({"steel", 7850.0, 1.0e10, 0.3});
+  Interaction i;
+  i.restitution = 0.5;
+  i.sliding_friction = 0.5;
+  i.rolling_friction = 0.05;
+  t.set_interaction(0, 0, i);
+  t.set_interaction(0, 1, i);
+  t.set_interaction(1, 1, i);
+  s.materials = t;
+  s.liner_material = "ore";  // LIGGGHTS' drum.in gives the mesh the ore's properties
+  s.charge.ore_count = 10000;
+  s.charge.ore_diameter_m = 0.075;
+  s.charge.settle_max_time_s = 3.0;
+  s.simulation.time_step = 2.7e-4;
+  s.simulation.model.rolling = "cdt";
+  s.speed = OmegaSchedule::ramp(0.0, 1.5, 0.0, 0.5);
+  return s;
+}
+
+Mill& steady_mill() {
+  static std::unique_ptr<Mill> mill = [] {
+    auto m = std::make_unique<Mill>(drum_spec());
+    m->fill();
+    const char* e = std::getenv("SAGMILL_BENCH_SPINUP_S");
+    m->rotate(e != nullptr ? std::atof(e) : 4.0, 0.5);
+    const ChargeState c = m->charge_state();
+    std::fprintf(stderr,
+                 "drum: %zu particles, fill %.2f %% solid / %.2f %% bulk, power %.1f kW, "
+                 "%.0f %% riding over the top\n",
+                 m->simulation().particles().size(), 100.0 * m->fill_report().solid_fraction,
+                 100.0 * m->fill_report().bulk_fraction, 1e-3 * m->drum_power_w(),
+                 100.0 * c.fraction_riding_over_top);
+    return m;
+  }();
+  return *mill;
+}
+
+void BM_DrumStep(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  Mill& m = steady_mill();
+  omp_set_num_threads(threads);
+  const std::size_t n = m.simulation().particles().size();
+  const std::size_t rebuilds0 = m.simulation().neighbor_rebuilds();
+  const std::size_t stale0 = m.stale_queries(), queries0 = m.wall_queries();
+  std::uint64_t steps = 0;
+  for (auto _ : state) {
+    m.advance(100);
+    steps += 100;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(steps * n));
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps * n), benchmark::Counter::kIsRate);
+  state.counters["rebuild_every"] =
+      static_cast<double>(steps) /
+      static_cast<double>(m.simulation().neighbor_rebuilds() - rebuilds0 + 1);
+  state.counters["stale_fraction"] =
+      static_cast<double>(m.stale_queries() - stale0) /
+      static_cast<double>(std::max<std::size_t>(1, m.wall_queries() - queries0));
+  state.counters["power_kW"] = 1e-3 * m.drum_power_w();
+  omp_set_num_threads(omp_get_num_procs());
+}
+BENCHMARK(BM_DrumStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int k = 1; k < argc; ++k) {
+    if (std::strncmp(argv[k], "--export_stl=", 13) == 0) {
+      const std::string path = argv[k] + 13;
+      write_mesh(path, generate_drum_mesh(DrumParameters{}), MeshFileFormat::stl_ascii,
+                 "sagmill default drum (data/drum/paper-drum.toml)");
+      std::printf("wrote %s\n", path.c_str());
+      return 0;
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
