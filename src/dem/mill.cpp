@@ -159,7 +159,11 @@ MillSpec read_mill_spec(const io::ConfigSection& root, const std::filesystem::pa
   s.driven = frame.mode() == RotatingFrame::Mode::driven;
   s.speed = s.driven ? OmegaSchedule::constant(frame.omega()) : frame.schedule();
 
-  s.simulation = read_simulation_settings(root.section("simulation"));
+  const io::ConfigSection sim = root.section("simulation");
+  s.simulation = read_simulation_settings(sim);
+  if (!sim.has("skin_fraction") && !sim.has("skin_m")) {
+    s.simulation.skin_fraction = mill_simulation_defaults().skin_fraction;
+  }
   s.stale_rebuild_fraction =
       root.section("simulation")
           .get_double("stale_rebuild_fraction", s.stale_rebuild_fraction, {0.0, 1.0});

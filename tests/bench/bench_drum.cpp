@@ -42,6 +42,10 @@ MillSpec drum_spec() {
   s.charge.ore_diameter_m = 0.075;
   s.charge.settle_max_time_s = 3.0;
   s.simulation.time_step = 2.7e-4;
+  s.simulation.skin_fraction = 0.5;  // 37.5 mm, as drum.in's "neighbor ${radius} bin"
+  if (const char* e = std::getenv("SAGMILL_BENCH_SKIN_FRACTION")) {
+    s.simulation.skin_fraction = std::atof(e);
+  }
   s.simulation.model.rolling = "cdt";
   s.speed = OmegaSchedule::ramp(0.0, 1.5, 0.0, 0.5);
   return s;

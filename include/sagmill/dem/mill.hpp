@@ -38,6 +38,13 @@ namespace sagmill::dem {
 class MeshDrumWall;
 class CylinderWall;
 
+/// SimulationSettings with the mill's defaults (skin_fraction = 0.5).
+inline SimulationSettings mill_simulation_defaults() {
+  SimulationSettings s;
+  s.skin_fraction = 0.5;
+  return s;
+}
+
 /// The charge: ore of one size plus an optional steel-ball charge.
 struct ChargeSpec {
   std::size_t ore_count = 10000;
@@ -80,7 +87,11 @@ struct MillSpec {
   OmegaSchedule speed = OmegaSchedule::constant(1.5);
   /// Driven: ω is set by the caller (set_omega); the schedule only gives ω(0).
   bool driven = false;
-  SimulationSettings simulation;
+  /// Engine settings; the mill's default Verlet skin is half a diameter (skin_fraction
+  /// 0.5, the engine's own default is 0.1): spheres riding with the drum move ωR·dt per
+  /// step in the world frame (1.2 mm at 1.5 rad/s in the Φ6 m drum), and a thin skin would
+  /// rebuild the list (and the mesh cache) every two steps.
+  SimulationSettings simulation = mill_simulation_defaults();
   MaterialTable materials;
   std::string ore_material = "ore";
   std::string ball_material = "steel";
