@@ -165,8 +165,9 @@ MillSpec read_mill_spec(const io::ConfigSection& root, const std::filesystem::pa
     s.simulation.skin_fraction = mill_simulation_defaults().skin_fraction;
   }
   s.stale_rebuild_fraction =
-      root.section("simulation")
-          .get_double("stale_rebuild_fraction", s.stale_rebuild_fraction, {0.0, 1.0});
+      sim.get_double("stale_rebuild_fraction", s.stale_rebuild_fraction, {0.0, 1.0});
+  s.rotation_allowance_skins =
+      sim.get_double("rotation_allowance_skins", s.rotation_allowance_skins, {0.0, 100.0});
   // Names must exist.
   (void)s.materials.id(s.ore_material);
   (void)s.materials.id(s.ball_material);
@@ -222,7 +223,14 @@ Mill::Mill(const MillSpec& spec) : spec_(spec) {
       length_ = spec_.drum.length_m;
       volume_ = drum_volume(spec_.drum);
     }
-    auto wall = std::make_unique<MeshDrumWall>(std::move(mesh), RotatingFrame(), liner_);
+    // The engine's skin, as Simulation::initialize will pick it.
+    const double dmax = std::max(q.ore_count > 0 ? q.ore_diameter_m : 0.0,
+                                 q.ball_count > 0 ? q.ball_diameter_m : 0.0);
+    const double skin =
+        spec_.simulation.skin > 0.0 ? spec_.simulation.skin : spec_.simulation.skin_fraction * dmax;
+    MeshDrumWallOptions options;
+    options.rotation_allowance_m = std::max(0.0, spec_.rotation_allowance_skins) * skin;
+    auto wall = std::make_unique<MeshDrumWall>(std::move(mesh), RotatingFrame(), liner_, options);
     mesh_wall_ = wall.get();
     wall_index_ = sim_->add_wall(std::move(wall));
   } else {

@@ -99,6 +99,11 @@ struct MillSpec {
   /// Rebuild the neighbour list early when more than this fraction of the particles had
   /// to query the BVH directly (stale mesh-wall cache) since the last rebuild.
   double stale_rebuild_fraction = 0.02;
+  /// Rotation allowance of the mesh-wall cache, in skins (MeshDrumWallOptions): the reach
+  /// of the cache is r + skin + allowance. Spheres riding with the drum do not use it (the
+  /// cache lives in the drum frame); a quarter skin covers the drum's turn between the
+  /// engine's rebuilds, and a stale cache falls back to the BVH (counted, never wrong).
+  double rotation_allowance_skins = 0.25;
 };
 
 /// Reads [drum] (DrumParameters keys, plus wall = "mesh"|"cylinder", liner_material,
