@@ -1,8 +1,10 @@
 // Filling a mill: packing and factory, fill report against closed forms, determinism,
 // mixed charges, zero power at rest, and the drum power identity Σ F·v_wall = T_z·ω.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
+#include <vector>
 
 #include "mill_test_util.hpp"
 #include "sagmill/dem/mesh_drum_wall.hpp"
@@ -176,6 +178,38 @@ TEST(MillFill, FillTwiceOrTurnBeforeFillingIsAnError) {
   m.fill();
   EXPECT_THROW(m.fill(), InputError);
   EXPECT_THROW(m.rotate(-1.0, 0.01), InputError);
+}
+
+}  // namespace
+}  // namespace sagmill::dem
+
+namespace sagmill::dem {
+namespace {
+
+TEST(MillFill, SameResultOnOneAndTwoThreads) {
+  MillSpec s = test::small_mill(120);
+  s.charge.settle_max_time_s = 0.3;
+  s.speed = OmegaSchedule::ramp(0.0, 3.0, 0.0, 0.1);
+  const int saved = omp_get_max_threads();
+  std::vector<std::vector<double>> runs;
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Mill m(s);
+    m.fill();
+    m.rotate(0.2, 0.05);
+    std::vector<double> v;
+    const ParticleData& p = m.simulation().particles();
+    for (std::size_t id = 0; id < p.size(); ++id) {
+      const std::size_t i = m.simulation().index_of(id);
+      v.insert(v.end(), {p.x[i], p.y[i], p.z[i], p.vx[i]});
+    }
+    v.push_back(m.drum_power_w());
+    runs.push_back(v);
+  }
+  omp_set_num_threads(saved);
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  for (std::size_t k = 0; k < runs[0].size(); ++k)
+    ASSERT_EQ(runs[0][k], runs[1][k]) << k;
 }
 
 }  // namespace

@@ -90,3 +90,36 @@ TEST(MillSpec, AChargeThatCannotFitIsRefusedWithItsFillFraction) {
 
 }  // namespace
 }  // namespace sagmill::dem
+
+namespace sagmill::dem {
+namespace {
+
+TEST(MillSpec, SpeedScheduleDrivenModeAndSkinDefault) {
+  MillSpec s = spec_from(std::string(kSmall).replace(
+      std::string(kSmall).find("[speed]"), 25,
+      "[speed]\nmode = \"ramp\"\nomega_rad_s = 1.5\nramp_end_s = 2.0\n"));
+  EXPECT_FALSE(s.driven);
+  EXPECT_DOUBLE_EQ(s.speed.omega(1.0), 0.75);
+  EXPECT_DOUBLE_EQ(s.simulation.skin_fraction, 0.5);  // the mill's default
+  s = spec_from(std::string(kSmall).replace(std::string(kSmall).find("[speed]"), 25,
+                                            "[speed]\nmode = \"driven\"\nomega_rad_s = 0.5\n"
+                                            "[simulation]\nskin_fraction = 0.2\n"));
+  EXPECT_TRUE(s.driven);
+  EXPECT_DOUBLE_EQ(s.speed.omega(0.0), 0.5);
+  EXPECT_DOUBLE_EQ(s.simulation.skin_fraction, 0.2);  // the user's value wins
+}
+
+TEST(MillSpec, CylinderWallHasNoMesh) {
+  MillSpec s = spec_from(std::string(kSmall) + "");
+  s.wall_type = "cylinder";
+  s.charge.settle_max_time_s = 0.0;
+  s.charge.settle_min_time_s = 0.0;
+  Mill m(s);
+  EXPECT_EQ(m.mesh(), nullptr);
+  EXPECT_DOUBLE_EQ(m.radius_m(), 0.5);
+  EXPECT_DOUBLE_EQ(m.inner_radius_m(), 0.5);
+  EXPECT_NEAR(m.volume_m3(), 3.14159265358979 * 0.25 * 0.3, 1e-12);
+}
+
+}  // namespace
+}  // namespace sagmill::dem
