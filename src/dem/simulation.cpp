@@ -248,6 +248,7 @@ void Simulation::compute_forces(double dt_history, double kick, bool drift) {
   chunk_moved2_.assign(chunks, 0.0);
   wall_count_.resize(p_.size());
   if (wall_chunk_out_.size() < chunks) wall_chunk_out_.resize(chunks);
+  if (impacts_.size() < chunks) impacts_.resize(chunks);
   // The caller may have raised the thread count since the last pass.
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   while (scratch_.size() < threads)
@@ -383,6 +384,10 @@ void Simulation::pair_forces(double dt) {
         t += c.rolling - nt * ci;
         const Vec3 tj = -(c.rolling + nt * cj);
         reaction[reaction_index[s]] = {{-c.force.x, -c.force.y, -c.force.z}, {tj.x, tj.y, tj.z}};
+        if (record_impacts_ && !touching[s]) {
+          const double vn = dot(k.v_rel, k.n);
+          impacts_[chunk].push_back({mat[i], mat[j], -1, 0.5 * k.m_eff * vn * vn});
+        }
         touching[s] = 1;
         ++contacts;
       }
@@ -432,11 +437,18 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
           const WallContact& wc = sc.contacts[q];
           const std::uint32_t w = sc.wall_of[q];
           WallEntry e{w, wc.feature, ContactHistory{}, {}, {}, 0.0};
+          bool onset = true;
           for (std::uint32_t o = ob; o < oe; ++o) {
             if (wall_entries_[o].wall == w && wall_entries_[o].feature == wc.feature) {
               e.history = wall_entries_[o].history;
+              onset = false;
               break;
             }
+          }
+          if (record_impacts_ && onset) {
+            const double vn = dot(vi - wc.wall_velocity, wc.normal);
+            impacts_[chunk].push_back({p_.material[i], wall_material_[w], static_cast<int>(w),
+                                       0.5 * mi * vn * vn});
           }
           if (wc.overlap > max_ov * ri && faults_[chunk].what.empty()) {
             faults_[chunk].what = overlap_fault(i, "wall " + std::to_string(w), wc.overlap, ri);

@@ -56,6 +56,9 @@ class MeshDrumWall : public Wall {
                const double* radius, double skin) override;
   void find_contacts(std::size_t i, const Vec3& centre, double radius,
                      std::vector<WallContact>& out) const override;
+  /// Pose and candidate cache (checkpoints; defined in simulation_checkpoint.cpp).
+  std::string save_state() const override;
+  void restore_state(const std::string& bytes) override;
 
   const TriangleMesh& mesh() const { return *mesh_; }
   const MeshFeatures& features() const { return *features_; }

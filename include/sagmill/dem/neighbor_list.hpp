@@ -48,6 +48,9 @@ class NeighborList {
   const double* reference_x() const { return x0_.data(); }
   const double* reference_y() const { return y0_.data(); }
   const double* reference_z() const { return z0_.data(); }
+  /// Restores the reference positions (checkpoints).
+  void set_reference_positions(std::vector<double> x0, std::vector<double> y0,
+                               std::vector<double> z0);
 
   std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::size_t pair_count() const { return neighbors.size(); }

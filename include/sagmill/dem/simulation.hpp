@@ -18,6 +18,7 @@
 
 namespace sagmill::io {
 class ConfigSection;
+class CheckpointFile;
 }
 
 namespace sagmill::dem {
@@ -65,6 +66,16 @@ struct WallLoad {
   Vec3 torque;         ///< torque of that force about the origin, plus rolling reactions (N m)
   double power = 0.0;  ///< Σ F_wall→particle · v_wall: power the wall puts into the charge (W)
   std::size_t contacts = 0;
+};
+
+/// A contact onset (impact), recorded when Simulation::set_record_impacts is on.
+struct ImpactEvent {
+  std::int32_t material_a = 0;  ///< material of the particle (the lower-index one for a pair)
+  std::int32_t material_b = 0;  ///< partner's material, or the wall's
+  std::int32_t wall = -1;       ///< wall index for a particle–wall impact, -1 for a pair
+  /// Normal relative kinetic energy at onset, ½ m* v_n² (J), v_n = (v_i − v_j)·n at the
+  /// first force pass that sees the overlap.
+  double normal_energy = 0.0;
 };
 
 class Simulation {
@@ -134,6 +145,23 @@ class Simulation {
   const NeighborList& neighbor_list() const { return nl_; }
   /// Heap bytes of the particle arrays, neighbour list and wall history.
   std::size_t memory_bytes() const;
+  /// Contacts (pairs and walls) of each particle at the last force pass, by index.
+  void particle_contact_counts(std::vector<std::uint32_t>& out) const;
+  /// Record every contact onset (off by default: it costs a branch per contact).
+  void set_record_impacts(bool on) { record_impacts_ = on; }
+  /// Moves the impacts recorded since the last call into `out` (cleared first), in
+  /// chunk order: the same sequence for any thread count.
+  void take_impacts(std::vector<ImpactEvent>& out);
+
+  // --- checkpoints (simulation_checkpoint.cpp) ------------------------------------------
+  /// Adds the complete state between steps (particles in their current order, neighbour
+  /// list with all pair history, reference positions, wall contact history, wall state,
+  /// counters, time step) to `file` as sections named "sim.*".
+  void save_state(io::CheckpointFile& file) const;
+  /// Restores a state written by save_state into a Simulation built with the same
+  /// settings, materials and walls (in the same order) but no particles; the run then
+  /// continues bit-identically. InputError when the file does not match this set-up.
+  void restore_state(const io::CheckpointFile& file);
 
  private:
   struct WallEntry {
@@ -211,6 +239,8 @@ class Simulation {
   std::size_t rebuilds_ = 0;
   std::size_t reorders_ = 0;
   int rebuilds_since_reorder_ = 0;
+  bool record_impacts_ = false;
+  std::vector<std::vector<ImpactEvent>> impacts_;  // per chunk
 };
 
 }  // namespace sagmill::dem

@@ -3,6 +3,7 @@
 // not another sphere: analytic walls (plane, box, cylinder) and the drum mesh.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "sagmill/dem/vec3.hpp"
@@ -34,6 +35,10 @@ class Wall {
   /// exactly once. Must be safe to call concurrently for distinct i.
   virtual void find_contacts(std::size_t i, const Vec3& centre, double radius,
                              std::vector<WallContact>& out) const = 0;
+  /// Checkpoints: the wall's mutable state (pose, caches) as bytes, and its restoration
+  /// into a wall constructed the same way. Walls without state keep the defaults.
+  virtual std::string save_state() const { return {}; }
+  virtual void restore_state(const std::string& /*bytes*/) {}
 };
 
 }  // namespace sagmill::dem

@@ -49,6 +49,9 @@ class CylinderWall : public Wall {
   void find_contacts(std::size_t i, const Vec3& centre, double radius,
                      std::vector<WallContact>& out) const override;
 
+  std::string save_state() const override;
+  void restore_state(const std::string& bytes) override;
+
   void set_angular_velocity(double omega_rad_s) { omega_ = omega_rad_s; }
   void set_angular_velocity_function(std::function<double(double)> omega_of_t) {
     omega_of_t_ = std::move(omega_of_t);

@@ -1,0 +1,383 @@
+// Checkpoints of the engine: everything the next step reads, saved as raw bytes so that a
+// restored run continues bit-identically to one that was never stopped. Also the small
+// measurement helpers the probes need (contact counts, impacts), kept here so that the
+// hot-loop file stays as the engine's authors wrote it.
+#include <cstring>
+#include <sstream>
+#include <type_traits>
+
+#include "parallel.hpp"
+#include "sagmill/dem/mesh_drum_wall.hpp"
+#include "sagmill/dem/simulation.hpp"
+#include "sagmill/dem/walls.hpp"
+#include "sagmill/io/checkpoint_file.hpp"
+#include "sagmill/io/error.hpp"
+
+namespace sagmill::dem {
+
+namespace {
+
+constexpr std::uint64_t kStateFormat = 1;
+
+template <class C>
+void put_raw(io::CheckpointFile& f, const std::string& name, const C& values) {
+  using T = typename C::value_type;
+  static_assert(std::is_trivially_copyable_v<T>);
+  f.put(name, std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T)));
+}
+
+template <class C>
+void get_raw(const io::CheckpointFile& f, const std::string& name, C& out) {
+  using T = typename C::value_type;
+  static_assert(std::is_trivially_copyable_v<T>);
+  const std::string& bytes = f.get(name);
+  if (bytes.size() % sizeof(T) != 0) {
+    throw InputError("checkpoint: section '" + name + "' has " + std::to_string(bytes.size()) +
+                     " bytes, not a multiple of " + std::to_string(sizeof(T)));
+  }
+  out.resize(bytes.size() / sizeof(T));
+  if (!bytes.empty()) std::memcpy(out.data(), bytes.data(), bytes.size());
+}
+
+// A flat byte string of length-prefixed arrays and scalars (wall states).
+class ByteWriter {
+ public:
+  template <class T>
+  void scalar(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    s_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class C>
+  void array(const C& values) {
+    using T = typename C::value_type;
+    static_assert(std::is_trivially_copyable_v<T>);
+    scalar(static_cast<std::uint64_t>(values.size()));
+    s_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+  }
+  std::string str() const { return s_; }
+
+ private:
+  std::string s_;
+};
+
+class ByteReader {
+ public:
+  ByteReader(const std::string& s, std::string what) : s_(s), what_(std::move(what)) {}
+  template <class T>
+  T scalar() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, s_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return v;
+  }
+  template <class C>
+  void array(C& out) {
+    using T = typename C::value_type;
+    const auto n = scalar<std::uint64_t>();
+    if (n > (s_.size() - at_) / sizeof(T)) fail();
+    out.resize(n);
+    if (n > 0) std::memcpy(out.data(), s_.data() + at_, n * sizeof(T));
+    at_ += n * sizeof(T);
+  }
+  void finish() const {
+    if (at_ != s_.size()) fail();
+  }
+
+ private:
+  void need(std::size_t n) const {
+    if (s_.size() - at_ < n) fail();
+  }
+  [[noreturn]] void fail() const {
+    throw InputError("checkpoint: the state of " + what_ + " is truncated or does not match");
+  }
+  const std::string& s_;
+  std::string what_;
+  std::size_t at_ = 0;
+};
+
+// What the set-up must agree on for a state to be restorable into it.
+std::string setup_fingerprint(const SimulationSettings& s, std::size_t materials,
+                              std::size_t walls) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "gravity " << s.gravity.x << ' ' << s.gravity.y << ' ' << s.gravity.z << "; time_step "
+    << s.time_step << "; rayleigh_fraction " << s.rayleigh_fraction << "; skin " << s.skin
+    << "; skin_fraction " << s.skin_fraction << "; reorder_every " << s.reorder_every
+    << "; max_overlap_fraction " << s.max_overlap_fraction << "; model " << s.model.normal << '/'
+    << s.model.damping << '/' << s.model.tangential << '/' << s.model.rolling << "; materials "
+    << materials << "; walls " << walls;
+  return o.str();
+}
+
+}  // namespace
+
+void NeighborList::set_reference_positions(std::vector<double> x0, std::vector<double> y0,
+                                           std::vector<double> z0) {
+  x0_ = std::move(x0);
+  y0_ = std::move(y0);
+  z0_ = std::move(z0);
+}
+
+void Simulation::particle_contact_counts(std::vector<std::uint32_t>& out) const {
+  const std::size_t n = p_.size();
+  out.assign(n, 0);
+  if (nl_.offsets.size() == n + 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t s = nl_.offsets[i]; s < nl_.offsets[i + 1]; ++s) {
+        if (nl_.touching[s]) ++out[i], ++out[nl_.neighbors[s]];
+      }
+    }
+  }
+  if (wall_offsets_.size() == n + 1) {
+    for (std::size_t i = 0; i < n; ++i)
+      out[i] += wall_offsets_[i + 1] - wall_offsets_[i];
+  }
+}
+
+void Simulation::take_impacts(std::vector<ImpactEvent>& out) {
+  out.clear();
+  for (auto& chunk : impacts_) {
+    out.insert(out.end(), chunk.begin(), chunk.end());
+    chunk.clear();
+  }
+}
+
+void Simulation::save_state(io::CheckpointFile& f) const {
+  if (!initialized_) throw InputError("checkpoint: the simulation has not been initialised");
+  f.put_u64("sim.format", kStateFormat);
+  f.put_string("sim.setup", setup_fingerprint(settings_, materials_.size(), walls_.size()));
+  f.put_u64("sim.particles", p_.size());
+  f.put_f64("sim.dt", dt_);
+  f.put_f64("sim.rayleigh_time", rayleigh_time_);
+  f.put_f64("sim.skin", skin_);
+  f.put_f64("sim.time", time_);
+  f.put_u64("sim.step", step_);
+  f.put_u64("sim.pair_contacts", pair_contacts_);
+  f.put_u64("sim.rebuilds", rebuilds_);
+  f.put_u64("sim.reorders", reorders_);
+  f.put_u64("sim.rebuilds_since_reorder", static_cast<std::uint64_t>(rebuilds_since_reorder_));
+  f.put_u64("sim.rebuild_requested", rebuild_requested_ ? 1 : 0);
+  // Particles, in their current order.
+  put_raw(f, "sim.p.x", p_.x);
+  put_raw(f, "sim.p.y", p_.y);
+  put_raw(f, "sim.p.z", p_.z);
+  put_raw(f, "sim.p.vx", p_.vx);
+  put_raw(f, "sim.p.vy", p_.vy);
+  put_raw(f, "sim.p.vz", p_.vz);
+  put_raw(f, "sim.p.wx", p_.wx);
+  put_raw(f, "sim.p.wy", p_.wy);
+  put_raw(f, "sim.p.wz", p_.wz);
+  put_raw(f, "sim.p.fx", p_.fx);
+  put_raw(f, "sim.p.fy", p_.fy);
+  put_raw(f, "sim.p.fz", p_.fz);
+  put_raw(f, "sim.p.tx", p_.tx);
+  put_raw(f, "sim.p.ty", p_.ty);
+  put_raw(f, "sim.p.tz", p_.tz);
+  put_raw(f, "sim.p.radius", p_.radius);
+  put_raw(f, "sim.p.mass", p_.mass);
+  put_raw(f, "sim.p.inertia", p_.inertia);
+  put_raw(f, "sim.p.material", p_.material);
+  put_raw(f, "sim.p.id", p_.id);
+  put_raw(f, "sim.index_of_id", index_of_id_);
+  // Neighbour list with its history and the reference positions of the skin test.
+  put_raw(f, "sim.nl.offsets", nl_.offsets);
+  put_raw(f, "sim.nl.neighbors", nl_.neighbors);
+  put_raw(f, "sim.nl.shear", nl_.shear);
+  put_raw(f, "sim.nl.roll", nl_.roll);
+  put_raw(f, "sim.nl.touching", nl_.touching);
+  put_raw(f, "sim.nl.reaction", nl_.reaction);
+  put_raw(f, "sim.nl.reaction_index", nl_.reaction_index);
+  put_raw(f, "sim.nl.partner_offsets", nl_.partner_offsets);
+  put_raw(f, "sim.nl.partner_slots", nl_.partner_slots);
+  const std::size_t nref = nl_.offsets.empty() ? 0 : p_.size();
+  f.put("sim.nl.x0",
+        std::string(reinterpret_cast<const char*>(nl_.reference_x()), nref * sizeof(double)));
+  f.put("sim.nl.y0",
+        std::string(reinterpret_cast<const char*>(nl_.reference_y()), nref * sizeof(double)));
+  f.put("sim.nl.z0",
+        std::string(reinterpret_cast<const char*>(nl_.reference_z()), nref * sizeof(double)));
+  // Wall contact history and loads.
+  put_raw(f, "sim.wall_offsets", wall_offsets_);
+  put_raw(f, "sim.wall_entries", wall_entries_);
+  put_raw(f, "sim.wall_count", wall_count_);
+  put_raw(f, "sim.wall_loads", wall_loads_);
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    f.put("sim.wall." + std::to_string(w), walls_[w]->save_state());
+}
+
+void Simulation::restore_state(const io::CheckpointFile& f) {
+  if (f.get_u64("sim.format") != kStateFormat) {
+    throw InputError("checkpoint: engine state format " + std::to_string(f.get_u64("sim.format")) +
+                     " is not the supported " + std::to_string(kStateFormat));
+  }
+  const std::string want = setup_fingerprint(settings_, materials_.size(), walls_.size());
+  if (f.get("sim.setup") != want) {
+    throw InputError("checkpoint: saved for a different engine set-up (" + f.get("sim.setup") +
+                     ") than this one (" + want + ")");
+  }
+  if (p_.size() != 0) throw InputError("checkpoint: restore into a simulation with particles");
+  model_.init(materials_);
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const int m = walls_[w]->material();
+    if (m < 0 || static_cast<std::size_t>(m) >= materials_.size()) {
+      throw InputError("wall " + std::to_string(w) + ": material id " + std::to_string(m) +
+                       " is not defined");
+    }
+  }
+  dt_ = f.get_f64("sim.dt");
+  rayleigh_time_ = f.get_f64("sim.rayleigh_time");
+  skin_ = f.get_f64("sim.skin");
+  time_ = f.get_f64("sim.time");
+  step_ = f.get_u64("sim.step");
+  pair_contacts_ = f.get_u64("sim.pair_contacts");
+  rebuilds_ = f.get_u64("sim.rebuilds");
+  reorders_ = f.get_u64("sim.reorders");
+  rebuilds_since_reorder_ = static_cast<int>(f.get_u64("sim.rebuilds_since_reorder"));
+  rebuild_requested_ = f.get_u64("sim.rebuild_requested") != 0;
+  get_raw(f, "sim.p.x", p_.x);
+  get_raw(f, "sim.p.y", p_.y);
+  get_raw(f, "sim.p.z", p_.z);
+  get_raw(f, "sim.p.vx", p_.vx);
+  get_raw(f, "sim.p.vy", p_.vy);
+  get_raw(f, "sim.p.vz", p_.vz);
+  get_raw(f, "sim.p.wx", p_.wx);
+  get_raw(f, "sim.p.wy", p_.wy);
+  get_raw(f, "sim.p.wz", p_.wz);
+  get_raw(f, "sim.p.fx", p_.fx);
+  get_raw(f, "sim.p.fy", p_.fy);
+  get_raw(f, "sim.p.fz", p_.fz);
+  get_raw(f, "sim.p.tx", p_.tx);
+  get_raw(f, "sim.p.ty", p_.ty);
+  get_raw(f, "sim.p.tz", p_.tz);
+  get_raw(f, "sim.p.radius", p_.radius);
+  get_raw(f, "sim.p.mass", p_.mass);
+  get_raw(f, "sim.p.inertia", p_.inertia);
+  get_raw(f, "sim.p.material", p_.material);
+  get_raw(f, "sim.p.id", p_.id);
+  get_raw(f, "sim.index_of_id", index_of_id_);
+  const std::size_t n = f.get_u64("sim.particles");
+  for (const auto* v :
+       {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx, &p_.fy, &p_.fz,
+        &p_.tx, &p_.ty, &p_.tz, &p_.radius, &p_.mass, &p_.inertia}) {
+    if (v->size() != n) throw InputError("checkpoint: particle arrays of unequal length");
+  }
+  if (p_.material.size() != n || p_.id.size() != n || index_of_id_.size() != n) {
+    throw InputError("checkpoint: particle arrays of unequal length");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p_.material[i] < 0 || static_cast<std::size_t>(p_.material[i]) >= materials_.size() ||
+        p_.id[i] >= n || index_of_id_[p_.id[i]] != i) {
+      throw InputError("checkpoint: particle " + std::to_string(i) +
+                       " has an unknown material or an inconsistent id");
+    }
+  }
+  nl_.rolling_history = model_.rolling() == RollingKind::epsd;
+  get_raw(f, "sim.nl.offsets", nl_.offsets);
+  get_raw(f, "sim.nl.neighbors", nl_.neighbors);
+  get_raw(f, "sim.nl.shear", nl_.shear);
+  get_raw(f, "sim.nl.roll", nl_.roll);
+  get_raw(f, "sim.nl.touching", nl_.touching);
+  get_raw(f, "sim.nl.reaction", nl_.reaction);
+  get_raw(f, "sim.nl.reaction_index", nl_.reaction_index);
+  get_raw(f, "sim.nl.partner_offsets", nl_.partner_offsets);
+  get_raw(f, "sim.nl.partner_slots", nl_.partner_slots);
+  std::vector<double> x0, y0, z0;
+  get_raw(f, "sim.nl.x0", x0);
+  get_raw(f, "sim.nl.y0", y0);
+  get_raw(f, "sim.nl.z0", z0);
+  const std::size_t slots = nl_.neighbors.size();
+  const bool consistent =
+      nl_.offsets.size() == n + 1 && nl_.offsets.back() == slots && nl_.shear.size() == slots &&
+      nl_.touching.size() == slots && nl_.reaction.size() == slots &&
+      nl_.reaction_index.size() == slots && nl_.partner_slots.size() == slots &&
+      nl_.partner_offsets.size() == n + 1 && x0.size() == n && y0.size() == n && z0.size() == n &&
+      (nl_.rolling_history ? nl_.roll.size() == slots : nl_.roll.empty());
+  if (!consistent) throw InputError("checkpoint: the neighbour list does not match the particles");
+  for (std::size_t s = 0; s < slots; ++s) {
+    if (nl_.neighbors[s] >= n || nl_.reaction_index[s] >= slots) {
+      throw InputError("checkpoint: neighbour list slot " + std::to_string(s) + " is out of range");
+    }
+  }
+  nl_.set_reference_positions(std::move(x0), std::move(y0), std::move(z0));
+  get_raw(f, "sim.wall_offsets", wall_offsets_);
+  get_raw(f, "sim.wall_entries", wall_entries_);
+  get_raw(f, "sim.wall_count", wall_count_);
+  get_raw(f, "sim.wall_loads", wall_loads_);
+  if (wall_offsets_.size() != n + 1 || wall_offsets_.back() != wall_entries_.size() ||
+      wall_loads_.size() != walls_.size()) {
+    throw InputError("checkpoint: the wall contact history does not match");
+  }
+  for (const auto& e : wall_entries_) {
+    if (e.wall >= walls_.size()) throw InputError("checkpoint: wall history names no wall");
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    walls_[w]->restore_state(f.get("sim.wall." + std::to_string(w)));
+  pack_all();  // the force pass sizes its per-thread scratch itself
+  initialized_ = true;
+}
+
+// --- wall states --------------------------------------------------------------------------
+
+std::string CylinderWall::save_state() const {
+  ByteWriter w;
+  w.scalar(omega_);
+  return w.str();
+}
+
+void CylinderWall::restore_state(const std::string& bytes) {
+  ByteReader r(bytes, "a cylinder wall");
+  omega_ = r.scalar<double>();
+  r.finish();
+}
+
+std::string MeshDrumWall::save_state() const {
+  ByteWriter w;
+  w.scalar(static_cast<std::uint8_t>(motion_.mode() == RotatingFrame::Mode::driven));
+  w.scalar(motion_.time());
+  w.scalar(motion_.angle());
+  w.scalar(motion_.omega());
+  w.array(offset_);
+  w.array(ids_);
+  w.array(centre0_);
+  w.array(reach_);
+  w.scalar(skin_);
+  w.scalar(allowance_);
+  w.scalar(theta_at_rebuild_);
+  w.scalar(max_rho_);
+  w.scalar(static_cast<std::uint64_t>(stale_queries()));
+  return w.str();
+}
+
+void MeshDrumWall::restore_state(const std::string& bytes) {
+  ByteReader r(bytes, "the drum mesh wall");
+  const bool driven = r.scalar<std::uint8_t>() != 0;
+  if (driven != (motion_.mode() == RotatingFrame::Mode::driven)) {
+    throw InputError("checkpoint: the drum's motion mode differs from the configured one");
+  }
+  const double t = r.scalar<double>();
+  const double theta = r.scalar<double>();
+  const double omega = r.scalar<double>();
+  motion_.set_state(t, theta, omega);
+  r.array(offset_);
+  r.array(ids_);
+  r.array(centre0_);
+  r.array(reach_);
+  skin_ = r.scalar<double>();
+  allowance_ = r.scalar<double>();
+  theta_at_rebuild_ = r.scalar<double>();
+  max_rho_ = r.scalar<double>();
+  stale_.store(r.scalar<std::uint64_t>(), std::memory_order_relaxed);
+  r.finish();
+  const std::size_t ntri = mesh_->num_triangles();
+  if (offset_.empty() || offset_.back() != ids_.size() || centre0_.size() + 1 != offset_.size() ||
+      reach_.size() != centre0_.size()) {
+    throw InputError("checkpoint: the drum's contact cache is inconsistent");
+  }
+  for (const auto id : ids_) {
+    if (id >= ntri) throw InputError("checkpoint: the drum's contact cache names no triangle");
+  }
+}
+
+}  // namespace sagmill::dem

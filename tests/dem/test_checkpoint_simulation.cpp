@@ -1,0 +1,137 @@
+// Engine checkpoints: a run stopped, saved, restored into a fresh engine and continued is
+// byte for byte the run that was never stopped; damaged or foreign states are refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "dem_test_setup.hpp"
+#include "sagmill/dem/simulation.hpp"
+#include "sagmill/dem/walls.hpp"
+#include "sagmill/io/checkpoint_file.hpp"
+#include "sagmill/io/error.hpp"
+
+namespace {
+
+using namespace sagmill::dem;
+using namespace sagmill::dem::test;
+
+// A short rotating drum (analytic cylinder and two end planes) with a tumbling charge of
+// 300 ore spheres; the drum spins up at t = 0.02 s.
+std::unique_ptr<Simulation> drum(const std::string& rolling, bool particles) {
+  SimulationSettings s;
+  s.model.rolling = rolling;
+  s.reorder_every = 2;
+  auto sim = std::make_unique<Simulation>(s, table1(pair(0.5, 0.5, 0.05)));
+  auto cyl = std::make_unique<CylinderWall>(0.5, kLiner, -0.15, 0.15);
+  cyl->set_angular_velocity_function([](double t) { return t < 0.02 ? 0.0 : 4.0; });
+  sim->add_wall(std::move(cyl));
+  sim->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, -0.15}, Vec3{0, 0, 1}, kLiner));
+  sim->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0.15}, Vec3{0, 0, -1}, kLiner));
+  if (particles) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+
+    for (int i = 0; i < 10; ++i) {
+      for (int j = 0; j < 6; ++j) {
+        for (int l = 0; l < 5; ++l) {
+          sim->add_particle({{0.06 * (i - 4.5), -0.36 + 0.06 * j, 0.06 * (l - 2)},
+                             {0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)},
+                             {},
+                             0.025 + 0.003 * u(rng),
+                             kOre});
+        }
+      }
+    }
+  }
+  return sim;
+}
+
+void expect_same_state(const Simulation& a, const Simulation& b) {
+  const ParticleData &p = a.particles(), &q = b.particles();
+  ASSERT_EQ(p.size(), q.size());
+  const std::size_t bytes = p.size() * sizeof(double);
+  for (const auto& [u, v] : {std::pair{&p.x, &q.x},
+                             {&p.y, &q.y},
+                             {&p.z, &q.z},
+                             {&p.vx, &q.vx},
+                             {&p.vy, &q.vy},
+                             {&p.vz, &q.vz},
+                             {&p.wx, &q.wx},
+                             {&p.wy, &q.wy},
+                             {&p.wz, &q.wz},
+                             {&p.fx, &q.fx},
+                             {&p.fy, &q.fy},
+                             {&p.fz, &q.fz},
+                             {&p.tx, &q.tx},
+                             {&p.ty, &q.ty},
+                             {&p.tz, &q.tz}}) {
+    EXPECT_EQ(std::memcmp(u->data(), v->data(), bytes), 0);
+  }
+  EXPECT_EQ(std::memcmp(p.id.data(), q.id.data(), p.size() * sizeof(std::uint64_t)), 0);
+  for (std::size_t w = 0; w < a.wall_count(); ++w) {
+    EXPECT_EQ(std::memcmp(&a.wall_load(w), &b.wall_load(w), sizeof(WallLoad)), 0) << w;
+  }
+  EXPECT_EQ(a.time(), b.time());
+  EXPECT_EQ(a.step_count(), b.step_count());
+  EXPECT_EQ(a.neighbor_rebuilds(), b.neighbor_rebuilds());
+  EXPECT_EQ(a.reorders(), b.reorders());
+  EXPECT_EQ(a.contact_count(), b.contact_count());
+}
+
+TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
+  for (const char* rolling : {"cdt", "epsd"}) {
+    SCOPED_TRACE(rolling);
+    const std::uint64_t n1 = 2500, n2 = 2500;
+    auto whole = drum(rolling, true);
+    whole->step(n1 + n2);
+
+    auto first = drum(rolling, true);
+    first->step(n1);
+    sagmill::io::CheckpointFile file;
+    first->save_state(file);
+    const std::string bytes = file.serialize();
+    first.reset();
+
+    auto resumed = drum(rolling, false);
+    resumed->restore_state(sagmill::io::CheckpointFile::parse(bytes, "test"));
+    resumed->step(n2);
+    // The stop must have fallen in the middle of real work: contacts, rebuilds, reorders.
+    EXPECT_GT(whole->contact_count(), 200u);
+    EXPECT_GT(whole->neighbor_rebuilds(), 3u);
+    EXPECT_GT(whole->reorders(), 1u);
+    EXPECT_GT(std::abs(whole->wall_load(0).torque.z), 0.0);
+    expect_same_state(*whole, *resumed);
+  }
+}
+
+TEST(Checkpoint, ACorruptOrForeignStateIsRefused) {
+  auto sim = drum("cdt", true);
+  sim->step(50);
+  sagmill::io::CheckpointFile file;
+  sim->save_state(file);
+  std::string bytes = file.serialize();
+  std::string bad = bytes;
+  bad[bad.size() / 2] ^= 0x5a;
+  EXPECT_THROW(sagmill::io::CheckpointFile::parse(bad, "test"), sagmill::InputError);
+  EXPECT_THROW(sagmill::io::CheckpointFile::parse(bytes.substr(0, bytes.size() - 9), "test"),
+               sagmill::InputError);
+  // A state of another set-up (EPSD instead of CDT) is refused by name.
+  auto other = drum("epsd", false);
+  try {
+    other->restore_state(sagmill::io::CheckpointFile::parse(bytes, "test"));
+    FAIL() << "restored a state of another set-up";
+  } catch (const sagmill::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("different engine set-up"), std::string::npos) << e.what();
+  }
+  // And a container that holds no engine state names the missing section.
+  sagmill::io::CheckpointFile empty;
+  empty.put_u64("something.else", 1);
+  auto fresh = drum("cdt", false);
+  EXPECT_THROW(fresh->restore_state(empty), sagmill::InputError);
+}
+
+}  // namespace
