@@ -31,6 +31,7 @@
 
 namespace sagmill::io {
 class ConfigSection;
+class CheckpointFile;
 }
 
 namespace sagmill::dem {
@@ -202,6 +203,12 @@ class Mill {
   std::size_t stale_queries() const { return stale_total_; }
   std::size_t wall_queries() const { return queries_total_; }
   std::size_t stale_rebuilds() const { return stale_rebuilds_; }
+
+  /// Checkpoints (defined in simulation_checkpoint.cpp): the engine state plus the mill's
+  /// own (drum frame, rotation start, fill report, counters) as sections "sim.*" and
+  /// "mill.*". restore_state() goes into a Mill built from the same spec, not filled.
+  void save_state(io::CheckpointFile& file) const;
+  void restore_state(const io::CheckpointFile& file);
 
  private:
   void hook(double engine_time);
