@@ -67,6 +67,8 @@ ProbeSettings ProbeSettings::from_config(const io::ConfigSection& s) {
   p.profile_bin_deg = s.get_double("profile_bin_deg", p.profile_bin_deg, {0.0, 90.0, true, false});
   p.profile_threshold =
       s.get_double("profile_threshold", p.profile_threshold, {0.0, 1.0, true, false});
+  p.profile_smooth_deg =
+      s.get_double("profile_smooth_deg", -1.0, {-1.0, 180.0});  // -1: the lifter spacing
   p.impact_energy_min_j =
       s.get_double("impact_energy_min_j", p.impact_energy_min_j, io::Range::positive());
   p.impact_energy_max_j =
@@ -129,10 +131,23 @@ std::vector<double> ProbeSample::values() const {
           com_radius_m};
 }
 
-std::pair<double, double> shoulder_and_toe(const std::vector<double>& mass, double bin_deg,
-                                           double threshold) {
-  const long n = static_cast<long>(mass.size());
+int ProbeSettings::smooth_bins() const {
+  return std::max(1, static_cast<int>(std::lround(profile_smooth_deg / profile_bin_deg)));
+}
+
+std::pair<double, double> shoulder_and_toe(const std::vector<double>& raw, double bin_deg,
+                                           double threshold, int smooth_bins) {
+  const long n = static_cast<long>(raw.size());
   if (n == 0) return {0.0, 0.0};
+  // Circular box filter centred on each bin (width w bins; an even width leans one bin left).
+  const long w = std::min<long>(std::max(1, smooth_bins), n);
+  std::vector<double> mass(raw.size(), 0.0);
+  for (long b = 0; b < n; ++b) {
+    double sum = 0.0;
+    for (long k = -(w / 2); k < w - w / 2; ++k)
+      sum += raw[static_cast<std::size_t>(((b + k) % n + n) % n)];
+    mass[static_cast<std::size_t>(b)] = sum / static_cast<double>(w);
+  }
   long best = 0;
   for (long b = 1; b < n; ++b)
     if (mass[static_cast<std::size_t>(b)] > mass[static_cast<std::size_t>(best)]) best = b;
@@ -202,8 +217,9 @@ ProbeSample sample_probes(const Simulation& sim, const ProbeSettings& s, const D
     out.com_angle_deg = angle_from_bottom_deg(cx, cy);
     out.com_radius_m = std::hypot(cx, cy);
     std::tie(out.shoulder_deg, out.toe_deg) =
-        shoulder_and_toe(band, s.profile_bin_deg, s.profile_threshold);
+        shoulder_and_toe(band, s.profile_bin_deg, s.profile_threshold, s.smooth_bins());
   }
+  out.band_mass = std::move(band);
   return out;
 }
 
@@ -312,6 +328,12 @@ void ProbeAccumulator::add(const ProbeSample& s) {
   }
   if (s.nz_bins_all.size() != bins_) throw std::logic_error("ProbeAccumulator: bin count differs");
   time_.push_back(s.time_s);
+  if (band_sum_.empty()) band_sum_.assign(s.band_mass.size(), 0.0);
+  if (s.band_mass.size() != band_sum_.size()) {
+    throw std::logic_error("ProbeAccumulator: profile bin count differs");
+  }
+  for (std::size_t b = 0; b < band_sum_.size(); ++b)
+    band_sum_[b] += s.band_mass[b];
   for (std::size_t c = 0; c < v.size(); ++c)
     columns_[c].push_back(v[c]);
   for (std::size_t b = 0; b < bins_; ++b) {
@@ -320,12 +342,27 @@ void ProbeAccumulator::add(const ProbeSample& s) {
   }
 }
 
-MeanWithError ProbeAccumulator::stat(const std::string& column, std::size_t batches) const {
+std::size_t ProbeAccumulator::column_index(const std::string& name) const {
   const auto names = ProbeSample::columns();
-  const auto it = std::find(names.begin(), names.end(), column);
-  if (it == names.end()) throw std::invalid_argument("no probe column " + column);
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::invalid_argument("no probe column " + name);
+  return static_cast<std::size_t>(it - names.begin());
+}
+
+MeanWithError ProbeAccumulator::stat(const std::string& column, std::size_t batches) const {
+  const std::size_t c = column_index(column);
   if (columns_.empty()) return {};
-  return batch_means(columns_[static_cast<std::size_t>(it - names.begin())], batches);
+  return batch_means(columns_[c], batches);
+}
+
+std::vector<double> ProbeAccumulator::column(const std::string& name) const {
+  const std::size_t c = column_index(name);
+  return columns_.empty() ? std::vector<double>{} : columns_[c];
+}
+
+std::vector<double> ProbeAccumulator::bin_column(std::size_t bin, bool free_flight) const {
+  const auto& src = free_flight ? bins_free_ : bins_all_;
+  return bin < src.size() ? src[bin] : std::vector<double>{};
 }
 
 std::vector<MeanWithError> ProbeAccumulator::bin_stats(bool free_flight,
@@ -337,7 +374,15 @@ std::vector<MeanWithError> ProbeAccumulator::bin_stats(bool free_flight,
   return out;
 }
 
+std::vector<double> ProbeAccumulator::mean_band_mass() const {
+  std::vector<double> m = band_sum_;
+  for (auto& v : m)
+    v /= static_cast<double>(std::max<std::size_t>(1, time_.size()));
+  return m;
+}
+
 void ProbeAccumulator::clear() {
+  band_sum_.clear();
   time_.clear();
   columns_.clear();
   bins_all_.clear();
@@ -347,6 +392,7 @@ void ProbeAccumulator::clear() {
 void ProbeAccumulator::save(io::CheckpointFile& f, const std::string& prefix) const {
   f.put_u64(prefix + ".bins", bins_);
   f.put_array(prefix + ".time", time_);
+  f.put_array(prefix + ".band_sum", band_sum_);
   const std::size_t ncol = ProbeSample::columns().size();
   for (std::size_t c = 0; c < ncol; ++c)
     f.put_array(prefix + ".col." + std::to_string(c),
@@ -363,6 +409,7 @@ void ProbeAccumulator::restore(const io::CheckpointFile& f, const std::string& p
   clear();
   bins_ = f.get_u64(prefix + ".bins");
   time_ = f.get_array<double>(prefix + ".time");
+  band_sum_ = f.get_array<double>(prefix + ".band_sum");
   if (time_.empty()) return;
   const std::size_t ncol = ProbeSample::columns().size();
   columns_.resize(ncol);

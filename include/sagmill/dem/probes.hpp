@@ -64,9 +64,12 @@ struct ProbeSettings {
   double drum_length_m = 4.0;
   double drum_volume_m3 = 0.0;  ///< interior volume (0: π R² L)
   DroppingZone zone;
-  double shell_band = 0.12;           ///< band r ≥ (1 − band) R for the charge profile
-  double profile_bin_deg = 5.0;       ///< angular bins of the charge profile
-  double profile_threshold = 0.5;     ///< bins ≥ this fraction of the fullest bin are charge
+  double shell_band = 0.12;        ///< band r ≥ (1 − band) R for the charge profile
+  double profile_bin_deg = 5.0;    ///< angular bins of the charge profile
+  double profile_threshold = 0.5;  ///< bins ≥ this fraction of the fullest bin are charge
+  /// Box-filter width of the profile (deg); 0: one bin; sag_dem sets -1 to the lifter spacing.
+  double profile_smooth_deg = 0.0;
+  int smooth_bins() const;
   double impact_energy_min_j = 1e-6;  ///< log-binned collision spectra
   double impact_energy_max_j = 1e4;
   int impact_bins = 50;
@@ -101,17 +104,22 @@ struct ProbeSample {
   double toe_deg = 0.0;        ///< φ of the toe
   double com_angle_deg = 0.0;  ///< φ of the charge's centre of mass
   double com_radius_m = 0.0;
+  /// Mass (kg) in each angular bin of the shell band, bin b covering
+  /// φ ∈ [−180° + b Δ, −180° + (b + 1) Δ).
+  std::vector<double> band_mass;
 
   /// Column names and values of the scalar part (CSV time series).
   static std::vector<std::string> columns();
   std::vector<double> values() const;
 };
 
-/// Charge profile at the shell: mass per angular bin of the band, then shoulder and toe
-/// as the ends of the run of bins, around the fullest one, that hold at least
-/// `threshold` of its mass. Returns {shoulder φ, toe φ} in degrees.
+/// Charge profile at the shell: mass per angular bin of the band, smoothed by a circular
+/// box filter of `smooth_bins` bins (the lifter spacing, so that the pockets between lifters
+/// do not break the charge into pieces), then shoulder and toe as the ends of the run of
+/// bins, around the fullest one, that hold at least `threshold` of its mass.
+/// Returns {shoulder φ, toe φ} in degrees.
 std::pair<double, double> shoulder_and_toe(const std::vector<double>& band_mass_per_bin,
-                                           double bin_deg, double threshold);
+                                           double bin_deg, double threshold, int smooth_bins = 1);
 
 /// Takes a sample of the simulation's current state. `counts` is scratch.
 ProbeSample sample_probes(const Simulation& sim, const ProbeSettings& settings,
@@ -152,15 +160,22 @@ class ProbeAccumulator {
   MeanWithError stat(const std::string& column, std::size_t batches = 10) const;
   /// Per sub-bin means of NZ (all or free flight).
   std::vector<MeanWithError> bin_stats(bool free_flight, std::size_t batches = 10) const;
+  /// The samples of a scalar column, and of one sub-bin.
+  std::vector<double> column(const std::string& name) const;
+  std::vector<double> bin_column(std::size_t bin, bool free_flight) const;
+  /// Time-averaged charge profile at the shell (mean band_mass per bin).
+  std::vector<double> mean_band_mass() const;
   void clear();
   void save(io::CheckpointFile& f, const std::string& prefix) const;
   void restore(const io::CheckpointFile& f, const std::string& prefix);
 
  private:
+  std::size_t column_index(const std::string& name) const;
   std::size_t bins_;
   std::vector<double> time_;
   std::vector<std::vector<double>> columns_;               // per scalar column
   std::vector<std::vector<double>> bins_all_, bins_free_;  // per bin
+  std::vector<double> band_sum_;                           // Σ band_mass
 };
 
 }  // namespace sagmill::dem

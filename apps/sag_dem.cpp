@@ -1,0 +1,831 @@
+// sag_dem: one DEM run of one charge in the SAG mill at one speed (or a speed schedule),
+// measured the way the paper measures it (dropping zone NZ, power, shoulder and toe, impact
+// spectra), with steady-state detection, ParaView output and bit-identical checkpoints.
+//   sag_dem run [CONFIG.toml] [--speed W] [--out DIR] [--threads N] [--quiet]
+//   sag_dem resume CHECKPOINT [--out DIR] [--threads N] [--quiet]
+//   sag_dem mesh [CONFIG.toml] --out drum.stl
+// docs/sag_dem.md is the user guide.
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "app_common.hpp"
+#include "sagmill/dem/mesh_io.hpp"
+#include "sagmill/dem/mill.hpp"
+#include "sagmill/dem/probes.hpp"
+#include "sagmill/dem/steady_state.hpp"
+#include "sagmill/io/atomic_file.hpp"
+#include "sagmill/io/checkpoint_file.hpp"
+#include "sagmill/io/config.hpp"
+#include "sagmill/io/csv.hpp"
+#include "sagmill/io/data_path.hpp"
+#include "sagmill/io/error.hpp"
+#include "sagmill/io/provenance.hpp"
+#include "sagmill/io/vtk_writer.hpp"
+
+namespace {
+
+namespace dem = sagmill::dem;
+namespace io = sagmill::io;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+constexpr const char* kTool = "sag_dem";
+constexpr std::uint64_t kAppStateFormat = 1;
+constexpr const char* kCheckpointName = "checkpoint.sgck";
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int s) {
+  g_signal = s;
+}
+
+// --- configuration ----------------------------------------------------------------------------
+
+struct RunSettings {
+  double max_time_s = 40.0;         ///< rotation time after which an unsettled run stops
+  double average_s = 10.0;          ///< averaging window once steady
+  double sample_interval_s = 0.01;  ///< probe sample interval
+  dem::SteadyStateSettings steady;
+  double steady_floor_per_kg = 1e-3;  ///< J/kg (KE) and W/kg (power) below which a series is steady
+  bool vtk = true;
+  double vtk_interval_s = 1.0;  ///< 0: only the final frame
+  bool png = true;
+  double checkpoint_interval_s = 0.0;  ///< simulated seconds; 0: only on SIGINT/SIGTERM
+};
+
+struct Overrides {
+  std::optional<double> speed;       ///< --speed
+  std::optional<double> max_time_s;  ///< --max-time
+  std::optional<double> average_s;   ///< --average
+};
+
+struct Setup {
+  std::string config_source;  ///< file name (or "(default)")
+  std::string config_text;
+  fs::path base_dir;
+  std::optional<double> speed;  ///< --speed override
+  Overrides overrides;
+  std::string config_hash;
+  dem::MillSpec mill;
+  dem::ProbeSettings probes;
+  RunSettings run;
+};
+
+RunSettings read_run_settings(const io::ConfigSection& root) {
+  RunSettings r;
+  const auto run = root.section("run");
+  r.max_time_s = run.get_double("max_time_s", r.max_time_s, {0.0, 1e6, true, false});
+  r.average_s = run.get_double("average_s", r.average_s, {0.0, 1e6, true, false});
+  r.sample_interval_s =
+      run.get_double("sample_interval_s", r.sample_interval_s, {0.0, 10.0, true, false});
+  const auto st = root.section("steady_state");
+  r.steady.window_s = st.get_double("window_s", 1.0, {0.0, 1e5, true, false});
+  r.steady.windows = static_cast<std::size_t>(st.get_int("windows", 3, 2, 1000));
+  r.steady.relative_tolerance = st.get_double("relative_tolerance", 0.05, {0.0, 10.0, true, false});
+  r.steady_floor_per_kg =
+      st.get_double("absolute_floor_per_kg", r.steady_floor_per_kg, io::Range::non_negative());
+  const auto out = root.section("output");
+  r.vtk = out.get_bool("vtk", r.vtk);
+  r.vtk_interval_s = out.get_double("vtk_interval_s", r.vtk_interval_s, {0.0, 1e6});
+  r.png = out.get_bool("png", r.png);
+  r.checkpoint_interval_s =
+      out.get_double("checkpoint_interval_s", r.checkpoint_interval_s, {0.0, 1e6});
+  return r;
+}
+
+// Everything is read and checked here, before any work or output.
+Setup load_setup(const std::string& source, const std::string& text, const fs::path& base_dir,
+                 const Overrides& ov) {
+  const std::optional<double> speed = ov.speed;
+  Setup s;
+  s.config_source = source;
+  s.config_text = text;
+  s.base_dir = base_dir;
+  s.speed = speed;
+  const io::Config cfg = io::Config::parse(text, source);
+  const auto root = cfg.root();
+  s.mill = dem::read_mill_spec(root, base_dir);
+  s.probes = dem::ProbeSettings::from_config(root.section("probes"));
+  s.run = read_run_settings(root);
+  cfg.reject_unknown_keys();
+  s.overrides = ov;
+  if (ov.max_time_s) {
+    if (!(*ov.max_time_s > 0.0 && *ov.max_time_s <= 1e6)) {
+      throw sagmill::InputError("--max-time " + io::format_double(*ov.max_time_s) +
+                                " s: allowed range (0, 1e6] s");
+    }
+    s.run.max_time_s = *ov.max_time_s;
+  }
+  if (ov.average_s) {
+    if (!(*ov.average_s > 0.0 && *ov.average_s <= 1e6)) {
+      throw sagmill::InputError("--average " + io::format_double(*ov.average_s) +
+                                " s: allowed range (0, 1e6] s");
+    }
+    s.run.average_s = *ov.average_s;
+  }
+  if (s.run.average_s > s.run.max_time_s) {
+    throw sagmill::InputError("the averaging window " + io::format_double(s.run.average_s) +
+                              " s must not exceed the maximum time " +
+                              io::format_double(s.run.max_time_s) + " s");
+  }
+  const double radius = 0.5 * s.mill.drum.diameter_m;
+  const double critical = std::sqrt(9.81 / radius);
+  if (speed) {
+    if (!std::isfinite(*speed) || *speed < 0.0 || *speed > 3.0 * critical) {
+      throw sagmill::InputError("--speed " + io::format_double(*speed) +
+                                " rad/s: allowed range [0, " + io::format_double(3.0 * critical) +
+                                "] rad/s (3 × the critical speed of this drum)");
+    }
+    s.mill.speed = dem::OmegaSchedule::constant(*speed);
+    s.mill.driven = false;
+  }
+  std::string hashed = text;
+  if (speed) hashed += "\n# --speed " + io::format_double(*speed);
+  if (ov.max_time_s) hashed += "\n# --max-time " + io::format_double(*ov.max_time_s);
+  if (ov.average_s) hashed += "\n# --average " + io::format_double(*ov.average_s);
+  s.config_hash = io::content_hash(hashed);
+  return s;
+}
+
+Setup load_setup_file(const std::optional<std::string>& config, const Overrides& ov) {
+  const fs::path path =
+      config ? fs::path(*config) : io::find_data_file("sag_dem.toml");  // the shipped default
+  const std::string text = io::read_file(path, 16u << 20);
+  return load_setup(path.string(), text, fs::absolute(path).parent_path(), ov);
+}
+
+// --- the run ----------------------------------------------------------------------------------
+
+struct LoopState {
+  bool averaging = false;
+  bool steady = false;
+  double steady_since_s = 0.0;
+  double average_start_s = 0.0;
+  double next_vtk_s = 0.0;
+  std::uint64_t vtk_frames = 0;
+  double next_checkpoint_s = 0.0;
+  double fill_wall_s = 0.0;
+  double rotate_wall_s = 0.0;  ///< over all sessions before this one
+  std::uint64_t rotate_steps = 0;
+  std::uint64_t sessions = 1;
+};
+
+class Run {
+ public:
+  Run(Setup setup, fs::path out, bool quiet)
+      : s_(std::move(setup)), out_(std::move(out)), quiet_(quiet || !isatty(fileno(stderr))) {}
+
+  int start() {
+    mill_ = std::make_unique<dem::Mill>(s_.mill);
+    init_probes();
+    const auto t0 = Clock::now();
+    if (!quiet_) std::fprintf(stderr, "sag_dem: filling the drum ...\n");
+    mill_->fill();
+    state_.fill_wall_s = seconds_since(t0);
+    state_.next_vtk_s = 0.0;
+    state_.next_checkpoint_s = s_.run.checkpoint_interval_s;
+    return loop();
+  }
+
+  int resume(const io::CheckpointFile& f) {
+    mill_ = std::make_unique<dem::Mill>(s_.mill);
+    init_probes();
+    mill_->restore_state(f);
+    series_.restore(f, "app.series");
+    window_.restore(f, "app.window");
+    spectra_.restore(f, "app.spectra", mill_->simulation().materials());
+    state_.averaging = f.get_u64("app.loop.averaging") != 0;
+    state_.steady = f.get_u64("app.loop.steady") != 0;
+    state_.steady_since_s = f.get_f64("app.loop.steady_since_s");
+    state_.average_start_s = f.get_f64("app.loop.average_start_s");
+    state_.next_vtk_s = f.get_f64("app.loop.next_vtk_s");
+    state_.vtk_frames = f.get_u64("app.loop.vtk_frames");
+    state_.next_checkpoint_s = f.get_f64("app.loop.next_checkpoint_s");
+    state_.fill_wall_s = f.get_f64("app.loop.fill_wall_s");
+    state_.rotate_wall_s = f.get_f64("app.loop.rotate_wall_s");
+    state_.rotate_steps = f.get_u64("app.loop.rotate_steps");
+    state_.sessions = f.get_u64("app.loop.sessions") + 1;
+    // The steady-state detector is a function of the samples: feed them again.
+    const auto t = series_.column("t_s");
+    const auto ke = series_.column("kinetic_energy_j");
+    const auto pw = series_.column("power_w");
+    for (std::size_t k = 0; k < t.size(); ++k)
+      feed_detector(t[k], ke[k], pw[k]);
+    return loop();
+  }
+
+ private:
+  static double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  void init_probes() {
+    s_.probes.drum_radius_m = mill_->radius_m();
+    s_.probes.drum_length_m = mill_->length_m();
+    s_.probes.drum_volume_m3 = mill_->volume_m3();
+    if (s_.probes.profile_smooth_deg < 0.0) {  // default: one lifter spacing
+      const int lifters =
+          s_.mill.wall_type == "mesh" && !s_.mill.mesh_imported ? s_.mill.drum.lifters.count : 0;
+      s_.probes.profile_smooth_deg = lifters > 0 ? 360.0 / lifters : 0.0;
+    }
+    s_.probes.validate();
+    series_ = dem::ProbeAccumulator(static_cast<std::size_t>(s_.probes.zone.bins));
+    window_ = dem::ProbeAccumulator(static_cast<std::size_t>(s_.probes.zone.bins));
+    spectra_ = dem::ImpactSpectra(s_.probes);
+    auto st = s_.run.steady;
+    st.absolute_floor = std::max(st.absolute_floor,
+                                 s_.run.steady_floor_per_kg * mill_->fill_report().charge_mass_kg);
+    detector_ = std::make_unique<dem::SteadyStateDetector>(
+        st, std::vector<std::string>{"kinetic_energy_j", "power_w"});
+    schedule_end_s_ = s_.mill.speed.times().back();
+  }
+
+  void feed_detector(double t, double ke, double power) {
+    if (t >= schedule_end_s_) detector_->add(t, {ke, power});
+  }
+
+  dem::DrumState drum_state() const {
+    return {mill_->omega(), mill_->drum_angle_rad(), mill_->drum_torque_z_n_m(),
+            mill_->drum_power_w()};
+  }
+
+  int loop() {
+    dem::Simulation& sim = mill_->simulation();
+    sim.set_record_impacts(true);
+    sim.initialize();
+    const double dt = sim.time_step();
+    const auto per_sample = std::max<std::uint64_t>(1, std::llround(s_.run.sample_interval_s / dt));
+    const auto session_start = Clock::now();
+    const std::uint64_t step0 = sim.step_count();
+    std::vector<dem::ImpactEvent> impacts;
+    std::vector<std::uint32_t> counts;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    int code = 0;
+    for (;;) {
+      if (g_signal != 0) {
+        state_.rotate_wall_s += seconds_since(session_start);
+        state_.rotate_steps += sim.step_count() - step0;
+        write_checkpoint();
+        if (!quiet_) std::fprintf(stderr, "\n");
+        std::fprintf(stderr,
+                     "sag_dem: interrupted by signal %d at t = %.4f s; checkpoint %s written; "
+                     "continue with: sag_dem resume %s\n",
+                     static_cast<int>(g_signal), mill_->time_s(),
+                     (out_ / kCheckpointName).string().c_str(),
+                     (out_ / kCheckpointName).string().c_str());
+        return sagmill::app::kFailure;
+      }
+      const bool averaging_before = state_.averaging;
+      mill_->advance(per_sample);
+      sim.take_impacts(impacts);
+      if (averaging_before) spectra_.add(impacts, sim.materials());
+      const dem::ProbeSample p = dem::sample_probes(sim, s_.probes, drum_state(), counts);
+      const double t = mill_->time_s();
+      series_.add(p);
+      feed_detector(t, p.kinetic_energy_j, p.drum.power_w);
+      if (state_.averaging) {
+        window_.add(p);
+      } else if (detector_->steady()) {
+        state_.steady = true;
+        state_.steady_since_s = detector_->steady_since_s();
+        state_.averaging = true;
+        state_.average_start_s = t;
+      } else if (t >= s_.run.max_time_s - s_.run.average_s - 0.5 * dt) {
+        state_.averaging = true;  // not settled: average the last window anyway, and say so
+        state_.average_start_s = t;
+      }
+      const bool done =
+          state_.averaging && t >= state_.average_start_s + s_.run.average_s - 0.5 * dt;
+      if (s_.run.vtk && s_.run.vtk_interval_s > 0.0 && t >= state_.next_vtk_s - 0.5 * dt) {
+        write_vtk(state_.vtk_frames++);
+        while (state_.next_vtk_s <= t + 0.5 * dt)
+          state_.next_vtk_s += s_.run.vtk_interval_s;
+      }
+      if (done) break;
+      if (s_.run.checkpoint_interval_s > 0.0 && t >= state_.next_checkpoint_s - 0.5 * dt) {
+        while (state_.next_checkpoint_s <= t + 0.5 * dt)
+          state_.next_checkpoint_s += s_.run.checkpoint_interval_s;
+        const double wall = state_.rotate_wall_s;
+        const auto steps = state_.rotate_steps;
+        state_.rotate_wall_s += seconds_since(session_start);
+        state_.rotate_steps += sim.step_count() - step0;
+        write_checkpoint();
+        state_.rotate_wall_s = wall;
+        state_.rotate_steps = steps;
+      }
+      progress(t, sim.step_count() - step0, seconds_since(session_start));
+    }
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    state_.rotate_wall_s += seconds_since(session_start);
+    state_.rotate_steps += sim.step_count() - step0;
+    if (!quiet_) std::fprintf(stderr, "\n");
+    finish();
+    return code;
+  }
+
+  void progress(double t, std::uint64_t steps, double wall) {
+    if (quiet_) return;
+    const double end =
+        state_.averaging ? state_.average_start_s + s_.run.average_s : s_.run.max_time_s;
+    const double rate = wall > 0.0 ? static_cast<double>(steps) / wall : 0.0;
+    const double sim_rate = wall > 0.0 ? (t - start_t_) / wall : 0.0;
+    if (start_t_ < 0.0) start_t_ = t;
+    const double eta = sim_rate > 0.0 ? (end - t) / sim_rate : 0.0;
+    std::fprintf(
+        stderr, "\rsag_dem: t = %8.3f s of <= %.1f s  %s  %9.0f steps/s  ETA %6.0f s   ", t, end,
+        state_.averaging ? (state_.steady ? "averaging" : "averaging (unsettled)") : "settling ",
+        rate, eta);
+    std::fflush(stderr);
+  }
+
+  std::string title(const std::string& what) const {
+    return io::provenance_comment(kTool, s_.config_hash).substr(2) + "; " + what;
+  }
+
+  void write_vtk(std::uint64_t frame) const {
+    const dem::Simulation& sim = mill_->simulation();
+    const dem::ParticleData& p = sim.particles();
+    std::vector<std::uint32_t> counts;
+    sim.particle_contact_counts(counts);
+    io::VtkPolyData d;
+    char t[64];
+    std::snprintf(t, sizeof t, "t = %.6g s, omega = %.6g rad/s", mill_->time_s(), mill_->omega());
+    d.title = title(std::string("particles, ") + t);
+    io::VtkPolyData::Vectors vel{"velocity_m_s", {}}, omega{"angular_velocity_rad_s", {}};
+    io::VtkPolyData::Scalars radius{"radius_m", {}}, mat{"material", {}}, nc{"contacts", {}},
+        speed{"speed_m_s", {}}, id{"id", {}};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      d.points.push_back({p.x[i], p.y[i], p.z[i]});
+      vel.values.push_back({p.vx[i], p.vy[i], p.vz[i]});
+      omega.values.push_back({p.wx[i], p.wy[i], p.wz[i]});
+      radius.values.push_back(p.radius[i]);
+      mat.values.push_back(p.material[i]);
+      nc.values.push_back(counts[i]);
+      speed.values.push_back(std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]));
+      id.values.push_back(static_cast<double>(p.id[i]));
+    }
+    d.point_vectors = {vel, omega};
+    d.point_scalars = {radius, mat, nc, speed, id};
+    char name[64];
+    std::snprintf(name, sizeof name, "particles_%06llu.vtk",
+                  static_cast<unsigned long long>(frame));
+    io::write_vtk_polydata(out_ / "vtk" / name, d);
+    if (const dem::TriangleMesh* mesh = mill_->mesh()) {
+      std::snprintf(name, sizeof name, "drum_%06llu.vtk", static_cast<unsigned long long>(frame));
+      dem::write_mesh(out_ / "vtk" / name, dem::rotated_about_z(*mesh, mill_->drum_angle_rad()),
+                      dem::MeshFileFormat::vtk, title(std::string("drum mesh, ") + t));
+    }
+  }
+
+  void write_checkpoint() const {
+    io::CheckpointFile f;
+    f.put_string("app.kind", "sag_dem run");
+    f.put_u64("app.format", kAppStateFormat);
+    f.put_string("app.generator", io::provenance_json(kTool, s_.config_hash).dump());
+    f.put_string("app.config_source", s_.config_source);
+    f.put_string("app.config_text", s_.config_text);
+    f.put_string("app.base_dir", s_.base_dir.string());
+    f.put_string("app.config_hash", s_.config_hash);
+    const Overrides& ov = s_.overrides;
+    f.put_u64("app.speed_override", ov.speed ? 1 : 0);
+    f.put_f64("app.speed", ov.speed.value_or(0.0));
+    f.put_u64("app.max_time_override", ov.max_time_s ? 1 : 0);
+    f.put_f64("app.max_time_s", ov.max_time_s.value_or(0.0));
+    f.put_u64("app.average_override", ov.average_s ? 1 : 0);
+    f.put_f64("app.average_s", ov.average_s.value_or(0.0));
+    mill_->save_state(f);
+    series_.save(f, "app.series");
+    window_.save(f, "app.window");
+    spectra_.save(f, "app.spectra");
+    f.put_u64("app.loop.averaging", state_.averaging);
+    f.put_u64("app.loop.steady", state_.steady);
+    f.put_f64("app.loop.steady_since_s", state_.steady_since_s);
+    f.put_f64("app.loop.average_start_s", state_.average_start_s);
+    f.put_f64("app.loop.next_vtk_s", state_.next_vtk_s);
+    f.put_u64("app.loop.vtk_frames", state_.vtk_frames);
+    f.put_f64("app.loop.next_checkpoint_s", state_.next_checkpoint_s);
+    f.put_f64("app.loop.fill_wall_s", state_.fill_wall_s);
+    f.put_f64("app.loop.rotate_wall_s", state_.rotate_wall_s);
+    f.put_u64("app.loop.rotate_steps", state_.rotate_steps);
+    f.put_u64("app.loop.sessions", state_.sessions);
+    f.write(out_ / kCheckpointName);
+  }
+
+  static nlohmann::json stat_json(const dem::MeanWithError& m, double scale = 1.0) {
+    return {{"mean", m.mean * scale},
+            {"standard_error", m.standard_error * scale},
+            {"samples", m.samples},
+            {"batches", m.batches}};
+  }
+
+  nlohmann::json probes_json() const {
+    const auto& z = s_.probes.zone;
+    const double R = s_.probes.drum_radius_m;
+    nlohmann::json bins = nlohmann::json::array();
+    const auto all = window_.bin_stats(false), free = window_.bin_stats(true);
+    for (int b = 0; b < z.bins; ++b) {
+      const double w = (z.x_max - z.x_min) / z.bins;
+      bins.push_back({{"x_min_m", (z.x_min + b * w) * R},
+                      {"x_max_m", (z.x_min + (b + 1) * w) * R},
+                      {"all", stat_json(all[static_cast<std::size_t>(b)])},
+                      {"free_flight", stat_json(free[static_cast<std::size_t>(b)])}});
+    }
+    const std::vector<double> profile = window_.mean_band_mass();
+    const auto profile_angles = dem::shoulder_and_toe(
+        profile, s_.probes.profile_bin_deg, s_.probes.profile_threshold, s_.probes.smooth_bins());
+    nlohmann::json spectra = nlohmann::json::array();
+    const double span = window_.size() * s_.run.sample_interval_s;
+    for (const auto& [key, p] : spectra_.pairs()) {
+      nlohmann::json edges = nlohmann::json::array(), ci = nlohmann::json::array(),
+                     cd = nlohmann::json::array();
+      for (std::size_t b = 0; b <= p.impact.bins(); ++b)
+        edges.push_back(p.impact.lower_edge(b));
+      for (std::size_t b = 0; b < p.impact.bins(); ++b) {
+        ci.push_back(p.impact.count(b));
+        cd.push_back(p.dissipated.count(b));
+      }
+      spectra.push_back({{"pair", p.name},
+                         {"impacts", p.impacts},
+                         {"impacts_per_s", span > 0.0 ? p.impacts / span : 0.0},
+                         {"impact_energy_j", p.impact_energy_j},
+                         {"dissipated_energy_j", p.dissipated_energy_j},
+                         {"bin_edges_j", edges},
+                         {"impact_counts", ci},
+                         {"dissipated_counts", cd},
+                         {"impact_underflow", p.impact.underflow()},
+                         {"impact_overflow", p.impact.overflow()},
+                         {"dissipated_underflow", p.dissipated.underflow()},
+                         {"dissipated_overflow", p.dissipated.overflow()}});
+    }
+    return {
+        {"dropping_zone",
+         {{"region_r",
+           {{"x_min", z.x_min},
+            {"x_max", z.x_max},
+            {"y_min", z.y_min},
+            {"y_max", z.y_max},
+            {"r_max", z.r_max},
+            {"bins", z.bins}}},
+          {"region_m",
+           {{"x_min", z.x_min * R},
+            {"x_max", z.x_max * R},
+            {"y_min", z.y_min * R},
+            {"y_max", z.y_max * R},
+            {"r_max", z.r_max * R}}},
+          {"nz_all", stat_json(window_.stat("nz_all"))},
+          {"nz_free_flight", stat_json(window_.stat("nz_free"))},
+          {"bins", bins}}},
+        {"power_kw", stat_json(window_.stat("power_w"), 1e-3)},
+        {"torque_kn_m", stat_json(window_.stat("torque_n_m"), 1e-3)},
+        {"omega_rad_s", stat_json(window_.stat("omega_rad_s"))},
+        {"kinetic_energy_j", stat_json(window_.stat("kinetic_energy_j"))},
+        {"contacts", stat_json(window_.stat("contacts"))},
+        {"free_flight_fraction", stat_json(window_.stat("free_flight_fraction"))},
+        {"carried_over_fraction", stat_json(window_.stat("carried_over_fraction"))},
+        {"shoulder_deg", profile_angles.first},
+        {"toe_deg", profile_angles.second},
+        {"shoulder_deg_per_sample", stat_json(window_.stat("shoulder_deg"))},
+        {"toe_deg_per_sample", stat_json(window_.stat("toe_deg"))},
+        {"charge_profile",
+         {{"bin_deg", s_.probes.profile_bin_deg},
+          {"band_r", s_.probes.shell_band},
+          {"threshold", s_.probes.profile_threshold},
+          {"smooth_deg", s_.probes.smooth_bins() * s_.probes.profile_bin_deg},
+          {"first_bin_start_deg", -180.0},
+          {"mean_mass_kg", profile}}},
+        {"com_angle_deg", stat_json(window_.stat("com_angle_deg"))},
+        {"com_radius_m", stat_json(window_.stat("com_radius_m"))},
+        {"impact_spectra", spectra},
+        {"angle_convention",
+         "degrees from the lowest point of the shell (-y), positive in the direction of rotation "
+         "(omega > 0: counter-clockwise seen from +z): shoulder > 0, toe < 0"}};
+  }
+
+  void finish() {
+    const dem::Simulation& sim = mill_->simulation();
+    const auto fr = mill_->fill_report();
+    const auto cs = mill_->charge_state();
+    const double R = mill_->radius_m();
+    const double critical = std::sqrt(9.81 / R);
+    const auto spread = detector_->last_relative_spread();
+    const int threads = omp_get_max_threads();
+    std::vector<std::pair<fs::path, std::string>> files;
+    // Time series.
+    std::vector<std::string> header = dem::ProbeSample::columns();
+    for (int b = 0; b < s_.probes.zone.bins; ++b)
+      header.push_back("nz_bin_" + std::to_string(b));
+    io::CsvWriter csv(header);
+    csv.comment(io::provenance_comment(kTool, s_.config_hash).substr(2));
+    csv.comment(
+        "sag_dem probe samples every " + io::format_double(s_.run.sample_interval_s) +
+        " s of rotation; drum axis z, gravity -y, omega > 0 counter-clockwise seen from +z; "
+        "angles from the bottom of the shell toward the rotation; nz_bin_k counts all particles");
+    const auto cols = dem::ProbeSample::columns();
+    std::vector<std::vector<double>> data;
+    for (const auto& c : cols)
+      data.push_back(series_.column(c));
+    std::vector<std::vector<double>> bins;
+    for (int b = 0; b < s_.probes.zone.bins; ++b)
+      bins.push_back(series_.bin_column(static_cast<std::size_t>(b), false));
+    for (std::size_t k = 0; k < series_.size(); ++k) {
+      std::vector<double> row;
+      for (const auto& c : data)
+        row.push_back(c[k]);
+      for (const auto& c : bins)
+        row.push_back(c[k]);
+      csv.row(row);
+    }
+    files.emplace_back(out_ / "timeseries.csv", csv.str());
+    // Cross-section snapshot of the final state (for the PNG).
+    {
+      const dem::ParticleData& p = sim.particles();
+      io::CsvWriter snap({"x_m", "y_m", "z_m", "speed_m_s", "radius_m", "material"});
+      snap.comment(io::provenance_comment(kTool, s_.config_hash).substr(2));
+      snap.comment("final state at t = " + io::format_double(mill_->time_s()) +
+                   " s, omega = " + io::format_double(mill_->omega()) + " rad/s");
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        snap.row(std::vector<double>{
+            p.x[i], p.y[i], p.z[i],
+            std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]), p.radius[i],
+            static_cast<double>(p.material[i])});
+      }
+      files.emplace_back(out_ / "snapshot.csv", snap.str());
+    }
+    const double total_rotate = state_.rotate_wall_s;
+    nlohmann::json j = {
+        {"generator", io::provenance_json(kTool, s_.config_hash)},
+        {"config", s_.config_source},
+        {"speed_override_rad_s", s_.speed ? nlohmann::json(*s_.speed) : nlohmann::json(nullptr)},
+        {"conventions",
+         "SI units; drum axis z through the origin from z = 0 to L, gravity -y, omega > 0 turns "
+         "the drum counter-clockwise seen from +z (shoulder upper right, toe lower left)"},
+        {"drum",
+         {{"wall", s_.mill.wall_type},
+          {"radius_m", R},
+          {"inner_radius_m", mill_->inner_radius_m()},
+          {"length_m", mill_->length_m()},
+          {"volume_m3", mill_->volume_m3()},
+          {"critical_speed_rad_s", critical}}},
+        {"speed",
+         {{"schedule_time_s", s_.mill.speed.times()},
+          {"schedule_omega_rad_s", s_.mill.speed.omegas()},
+          {"final_omega_rad_s", mill_->omega()},
+          {"fraction_of_critical", mill_->omega() / critical}}},
+        {"fill",
+         {{"method", fr.method},
+          {"ore_count", fr.ore_count},
+          {"ball_count", fr.ball_count},
+          {"inserted", fr.inserted},
+          {"solid_fraction", fr.solid_fraction},
+          {"bulk_fraction", fr.bulk_fraction},
+          {"charge_mass_kg", fr.charge_mass_kg},
+          {"settled", fr.settled},
+          {"settle_time_s", fr.settle_time_s}}},
+        {"simulation",
+         {{"time_step_s", sim.time_step()},
+          {"rayleigh_time_s", sim.rayleigh_time()},
+          {"rotation_time_s", mill_->time_s()},
+          {"steps", sim.step_count()},
+          {"neighbor_rebuilds", sim.neighbor_rebuilds()},
+          {"stale_wall_queries", mill_->stale_queries()}}},
+        {"steady_state",
+         {{"reached", state_.steady},
+          {"detected_at_s",
+           state_.steady ? nlohmann::json(state_.steady_since_s) : nlohmann::json(nullptr)},
+          {"monitored", {"kinetic_energy_j", "power_w"}},
+          {"window_s", s_.run.steady.window_s},
+          {"windows", s_.run.steady.windows},
+          {"relative_tolerance", s_.run.steady.relative_tolerance},
+          {"last_relative_spread",
+           {{"kinetic_energy_j", spread.size() > 0 ? spread[0] : 0.0},
+            {"power_w", spread.size() > 1 ? spread[1] : 0.0}}},
+          {"max_time_s", s_.run.max_time_s},
+          {"average_start_s", state_.average_start_s},
+          {"average_end_s", mill_->time_s()},
+          {"average_samples", window_.size()},
+          {"note", state_.steady ? "probes averaged over the steady window"
+                                 : "DID NOT SETTLE within max_time_s: probes averaged over the "
+                                   "last average_s anyway"}}},
+        {"probes", probes_json()},
+        {"charge_state_final",
+         {{"centre_of_mass_m", {cs.centre_of_mass.x, cs.centre_of_mass.y, cs.centre_of_mass.z}},
+          {"fraction_at_shell", cs.fraction_at_shell},
+          {"fraction_above_axis", cs.fraction_above_axis},
+          {"fraction_riding_over_top", cs.fraction_riding_over_top},
+          {"mean_speed_m_s", cs.mean_speed_m_s}}},
+        {"timings",
+         {{"fill_wall_s", state_.fill_wall_s},
+          {"rotate_wall_s", total_rotate},
+          {"total_wall_s", state_.fill_wall_s + total_rotate},
+          {"rotate_steps", state_.rotate_steps},
+          {"steps_per_s", total_rotate > 0 ? state_.rotate_steps / total_rotate : 0.0},
+          {"sessions", state_.sessions},
+          {"threads", threads}}},
+    };
+    if (s_.run.vtk) write_vtk(state_.vtk_frames++);  // the final frame
+    nlohmann::json outputs = {{"summary", "summary.json"},
+                              {"timeseries", "timeseries.csv"},
+                              {"snapshot", "snapshot.csv"},
+                              {"vtk_frames", s_.run.vtk ? state_.vtk_frames : 0}};
+    j["outputs"] = outputs;
+    files.emplace_back(out_ / "summary.json", j.dump(2) + "\n");
+    for (const auto& [path, text] : files)
+      io::write_file_atomically(path, text);
+    if (s_.run.png) plot();
+    if (!quiet_) print_summary(j);
+  }
+
+  void plot() const {
+    fs::path script = std::getenv("SAGMILL_PLOT_DEM")
+                          ? fs::path(std::getenv("SAGMILL_PLOT_DEM"))
+                          : fs::path(SAGMILL_SOURCE_DIR) / "scripts" / "plot_dem.py";
+    if (!fs::exists(script)) {
+      std::fprintf(stderr, "sag_dem: warning: %s not found, no PNG snapshot\n",
+                   script.string().c_str());
+      return;
+    }
+    const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + out_.string() +
+                            "' > /dev/null 2> '" + (out_ / "plot_dem.log").string() + "'";
+    if (std::system(cmd.c_str()) != 0) {
+      std::fprintf(stderr, "sag_dem: warning: %s failed (see %s), no PNG snapshot\n",
+                   script.string().c_str(), (out_ / "plot_dem.log").string().c_str());
+    } else {
+      std::error_code ec;
+      fs::remove(out_ / "plot_dem.log", ec);
+    }
+  }
+
+  static void print_summary(const nlohmann::json& j) {
+    const auto& p = j["probes"];
+    auto ms = [](const nlohmann::json& v, const char* f) {
+      char b[96];
+      std::snprintf(b, sizeof b, f, v["mean"].get<double>(), v["standard_error"].get<double>());
+      return std::string(b);
+    };
+    std::printf("%s\n", j["generator"].dump().c_str());
+    std::printf("omega %.4f rad/s (%.1f %% of critical), %s, averaged %.3f .. %.3f s\n",
+                j["speed"]["final_omega_rad_s"].get<double>(),
+                100.0 * j["speed"]["fraction_of_critical"].get<double>(),
+                j["steady_state"]["reached"].get<bool>() ? "steady" : "NOT SETTLED",
+                j["steady_state"]["average_start_s"].get<double>(),
+                j["steady_state"]["average_end_s"].get<double>());
+    std::printf("NZ all %s, free flight %s\n",
+                ms(p["dropping_zone"]["nz_all"], "%.2f ± %.2f").c_str(),
+                ms(p["dropping_zone"]["nz_free_flight"], "%.2f ± %.2f").c_str());
+    std::printf("power %s kW, torque %s kN m\n", ms(p["power_kw"], "%.3f ± %.3f").c_str(),
+                ms(p["torque_kn_m"], "%.3f ± %.3f").c_str());
+    std::printf("shoulder %.1f deg, toe %.1f deg (mean profile), centre of mass %s deg\n",
+                p["shoulder_deg"].get<double>(), p["toe_deg"].get<double>(),
+                ms(p["com_angle_deg"], "%.1f ± %.1f").c_str());
+    std::printf("free flight %s, carried over the top %s, bulk fill %.2f %%\n",
+                ms(p["free_flight_fraction"], "%.4f ± %.4f").c_str(),
+                ms(p["carried_over_fraction"], "%.4f ± %.4f").c_str(),
+                100.0 * j["fill"]["bulk_fraction"].get<double>());
+    std::printf("wall time %.1f s (fill %.1f s), %d threads\n",
+                j["timings"]["total_wall_s"].get<double>(),
+                j["timings"]["fill_wall_s"].get<double>(), j["timings"]["threads"].get<int>());
+  }
+
+  Setup s_;
+  fs::path out_;
+  bool quiet_;
+  std::unique_ptr<dem::Mill> mill_;
+  dem::ProbeAccumulator series_, window_;
+  dem::ImpactSpectra spectra_;
+  std::unique_ptr<dem::SteadyStateDetector> detector_;
+  double schedule_end_s_ = 0.0;
+  double start_t_ = -1.0;
+  LoopState state_;
+};
+
+void prepare_out(const fs::path& out) {
+  std::error_code ec;
+  fs::create_directories(out / "vtk", ec);
+  if (ec)
+    throw sagmill::InputError("--out " + out.string() + ": cannot create (" + ec.message() + ")");
+}
+
+int cmd_run(const std::optional<std::string>& config, const Overrides& ov, const std::string& out,
+            bool quiet) {
+  Setup s = load_setup_file(config, ov);  // every key checked before any work
+  prepare_out(out);
+  Run run(std::move(s), out, quiet);
+  return run.start();
+}
+
+int cmd_resume(const std::string& checkpoint, const std::optional<std::string>& out, bool quiet) {
+  const io::CheckpointFile f = io::CheckpointFile::read(checkpoint);
+  if (!f.has("app.kind") || f.get("app.kind") != "sag_dem run") {
+    throw sagmill::InputError(checkpoint +
+                              ": not a sag_dem checkpoint (no 'app.kind' = 'sag_dem run')");
+  }
+  if (f.get_u64("app.format") != kAppStateFormat) {
+    throw sagmill::InputError(checkpoint + ": sag_dem checkpoint format " +
+                              std::to_string(f.get_u64("app.format")) + ", this build reads " +
+                              std::to_string(kAppStateFormat));
+  }
+  Overrides ov;
+  if (f.get_u64("app.speed_override") != 0) ov.speed = f.get_f64("app.speed");
+  if (f.get_u64("app.max_time_override") != 0) ov.max_time_s = f.get_f64("app.max_time_s");
+  if (f.get_u64("app.average_override") != 0) ov.average_s = f.get_f64("app.average_s");
+  Setup s =
+      load_setup(f.get("app.config_source"), f.get("app.config_text"), f.get("app.base_dir"), ov);
+  if (s.config_hash != f.get("app.config_hash")) {
+    throw sagmill::InputError(checkpoint + ": the stored config does not hash to the stored hash");
+  }
+  const fs::path dir = out ? fs::path(*out) : fs::path(checkpoint).parent_path();
+  prepare_out(dir.empty() ? fs::path(".") : dir);
+  Run run(std::move(s), dir.empty() ? fs::path(".") : dir, quiet);
+  return run.resume(f);
+}
+
+int cmd_mesh(const std::optional<std::string>& config, const std::string& out) {
+  const Setup s = load_setup_file(config, Overrides{});
+  if (s.mill.wall_type != "mesh") {
+    throw sagmill::InputError(s.config_source + ": [drum] wall = \"" + s.mill.wall_type +
+                              "\" has no mesh to write");
+  }
+  const fs::path path(out);
+  const std::string ext = path.extension().string();
+  dem::MeshFileFormat format;
+  if (ext == ".stl") {
+    format = dem::MeshFileFormat::stl_binary;
+  } else if (ext == ".obj") {
+    format = dem::MeshFileFormat::obj;
+  } else if (ext == ".vtk") {
+    format = dem::MeshFileFormat::vtk;
+  } else {
+    throw sagmill::InputError("--out " + out + ": the extension must be .stl, .obj or .vtk");
+  }
+  dem::write_mesh(path, s.mill.mesh, format, io::provenance_comment(kTool, s.config_hash));
+  std::printf("wrote %s: %zu triangles, drum frame (axis z, 0 <= z <= L)\n", out.c_str(),
+              s.mill.mesh.num_triangles());
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "sag_dem: one DEM run of a SAG mill charge at one speed (or a speed schedule): dropping "
+      "zone NZ, power, shoulder/toe, impact spectra, VTK output, checkpoints"};
+  app.require_subcommand(1);
+  std::optional<std::string> config;
+  Overrides ov;
+  std::string out = "sag_dem_out";
+  std::optional<std::string> resume_out;
+  std::optional<int> threads;
+  bool quiet = false;
+  std::string checkpoint;
+
+  auto* run_cmd = app.add_subcommand("run", "fill the drum, turn it, measure, write DIR");
+  run_cmd->add_option("config", config, "config TOML (default: data/sag_dem.toml)");
+  run_cmd->add_option("--speed", ov.speed, "constant drum speed (rad/s), overrides [speed]");
+  run_cmd->add_option("--max-time", ov.max_time_s, "overrides [run] max_time_s (s)");
+  run_cmd->add_option("--average", ov.average_s, "overrides [run] average_s (s)");
+  run_cmd->add_option("--out", out, "output folder (default: sag_dem_out)");
+  run_cmd->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  run_cmd->add_flag("--quiet", quiet, "no progress line");
+
+  auto* resume_cmd = app.add_subcommand("resume", "continue a run from its checkpoint");
+  resume_cmd->add_option("checkpoint", checkpoint, "checkpoint.sgck of a run")->required();
+  resume_cmd->add_option("--out", resume_out, "output folder (default: the checkpoint's)");
+  resume_cmd->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  resume_cmd->add_flag("--quiet", quiet, "no progress line");
+
+  std::string mesh_out;
+  auto* mesh_cmd = app.add_subcommand("mesh", "write the drum mesh of a config (STL, OBJ, VTK)");
+  mesh_cmd->add_option("config", config, "config TOML (default: data/sag_dem.toml)");
+  mesh_cmd->add_option("--out", mesh_out, "drum.stl | drum.obj | drum.vtk")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : sagmill::app::kBadInput;
+  }
+  if (threads) omp_set_num_threads(*threads);
+  if (*run_cmd) return cmd_run(config, ov, out, quiet);
+  if (*resume_cmd) return cmd_resume(checkpoint, resume_out, quiet);
+  return cmd_mesh(config, mesh_out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return sagmill::app::run_guarded(kTool, [&] { return run(argc, argv); });
+}
