@@ -1,0 +1,303 @@
+// sag_dem run as a user runs it, on a small drum (Φ1 m × 0.2 m, 12 lifters, 200 ore
+// particles of 40 mm) so that each run takes seconds; the summary is checked against
+// physics, checkpoints against an uninterrupted run byte for byte, bad input against its
+// error messages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "sagmill/io/atomic_file.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sagmill::test::app_path;
+using sagmill::test::data_path;
+using sagmill::test::run_command;
+using sagmill::test::TempDir;
+
+// The critical speed of the test drum: sqrt(g / R) with R = 0.5 m.
+const double kCritical = std::sqrt(9.81 / 0.5);
+
+std::string small_config(const std::string& extra = "") {
+  return "materials_file = \"" + data_path("materials/paper-table1.toml") +
+         "\"\n"
+         "[drum]\ndiameter_m = 1.0\nlength_m = 0.2\nshell_segments = 96\naxial_segments = 2\n"
+         "[drum.lifters]\ncount = 12\nheight_m = 0.03\ntop_width_m = 0.03\n"
+         "[charge]\nore_count = 200\nore_size_mm = 40.0\nseed = 3\n"
+         "[speed]\nomega_rad_s = 3.0\n"
+         "[run]\nmax_time_s = 2.5\naverage_s = 1.0\n"
+         "[steady_state]\nwindow_s = 0.4\nwindows = 3\nrelative_tolerance = 0.2\n" +
+         extra;
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string dem(const std::string& args) {
+  return app_path("sag_dem") + " " + args;
+}
+
+// One run per speed, shared by the tests that need it.
+const nlohmann::json& summary_at(double omega) {
+  static std::mutex m;
+  static std::map<double, nlohmann::json> cache;
+  static TempDir dir;
+  std::lock_guard<std::mutex> lock(m);
+  auto it = cache.find(omega);
+  if (it != cache.end()) return it->second;
+  const fs::path cfg = dir / "small.toml";
+  sagmill::io::write_file_atomically(cfg, small_config("[output]\nvtk = false\npng = false\n"));
+  const fs::path out = dir / ("w" + std::to_string(omega));
+  const auto r = run_command(dem("run " + cfg.string() + " --speed " + std::to_string(omega) +
+                                 " --out " + out.string() + " --quiet"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return cache[omega] = nlohmann::json::parse(read(out / "summary.json"));
+}
+
+double mean(const nlohmann::json& j) {
+  return j["mean"].get<double>();
+}
+double se(const nlohmann::json& j) {
+  return j["standard_error"].get<double>();
+}
+
+TEST(SagDem, AtRestNothingFallsIntoTheDroppingZoneAndNoPowerIsDrawn) {
+  const auto& j = summary_at(0.0);
+  const auto& p = j["probes"];
+  EXPECT_EQ(mean(p["dropping_zone"]["nz_all"]), 0.0);
+  EXPECT_EQ(mean(p["dropping_zone"]["nz_free_flight"]), 0.0);
+  for (const auto& b : p["dropping_zone"]["bins"])
+    EXPECT_EQ(mean(b["all"]), 0.0);
+  EXPECT_EQ(mean(p["power_kw"]), 0.0);
+  // The settled bed rests at the bottom: centre of mass below the axis, near φ = 0, nothing
+  // carried over the top, almost nothing airborne.
+  EXPECT_LT(std::abs(mean(p["com_angle_deg"])), 15.0);
+  EXPECT_EQ(mean(p["carried_over_fraction"]), 0.0);
+  EXPECT_LT(mean(p["free_flight_fraction"]), 0.05);
+  EXPECT_LT(p["toe_deg"].get<double>(), 0.0);
+  EXPECT_GT(p["shoulder_deg"].get<double>(), 0.0);
+  EXPECT_TRUE(j["steady_state"]["reached"].get<bool>());
+}
+
+TEST(SagDem, DroppingZoneFillsAsTheSpeedRisesThroughTheCataractingRange) {
+  // 35 %, 55 % and 75 % of critical: from cascading into cataracting.
+  const double f[3] = {0.35, 0.55, 0.75};
+  double nz[3], err[3], power[3];
+  for (int k = 0; k < 3; ++k) {
+    const auto& j = summary_at(std::round(f[k] * kCritical * 100.0) / 100.0);
+    nz[k] = mean(j["probes"]["dropping_zone"]["nz_all"]);
+    err[k] = se(j["probes"]["dropping_zone"]["nz_all"]);
+    power[k] = mean(j["probes"]["power_kw"]);
+    EXPECT_GT(power[k], 0.0) << f[k];  // the drum lifts the charge: it draws power
+    EXPECT_GE(mean(j["probes"]["dropping_zone"]["nz_all"]),
+              mean(j["probes"]["dropping_zone"]["nz_free_flight"]));
+  }
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GT(nz[k + 1], nz[k] + 2.0 * std::hypot(err[k], err[k + 1]))
+        << f[k] << " -> " << f[k + 1] << ": " << nz[k] << " ± " << err[k] << " vs " << nz[k + 1]
+        << " ± " << err[k + 1];
+  }
+}
+
+TEST(SagDem, SummaryCarriesProvenanceAndEveryProbe) {
+  const auto& j = summary_at(std::round(0.55 * kCritical * 100.0) / 100.0);
+  EXPECT_EQ(j["generator"]["tool"], "sag_dem");
+  EXPECT_EQ(j["generator"]["config_hash"].get<std::string>().rfind("fnv1a64:", 0), 0u);
+  EXPECT_TRUE(j["generator"].contains("version"));
+  EXPECT_GE(j["timings"]["threads"].get<int>(), 1);
+  const auto& p = j["probes"];
+  for (const char* k : {"power_kw", "torque_kn_m", "kinetic_energy_j", "contacts",
+                        "free_flight_fraction", "carried_over_fraction", "com_angle_deg",
+                        "shoulder_deg_per_sample", "toe_deg_per_sample"}) {
+    ASSERT_TRUE(p.contains(k)) << k;
+    EXPECT_GT(p[k]["samples"].get<int>(), 50) << k;
+  }
+  EXPECT_EQ(p["dropping_zone"]["bins"].size(), 12u);
+  // Torque and power agree: P = T ω.
+  EXPECT_NEAR(mean(p["power_kw"]),
+              mean(p["torque_kn_m"]) * j["speed"]["final_omega_rad_s"].get<double>(),
+              1e-9 + 1e-9 * mean(p["power_kw"]));
+  // Rising side: shoulder above the toe, charge centre of mass on the rising side.
+  EXPECT_GT(p["shoulder_deg"].get<double>(), p["toe_deg"].get<double>());
+  EXPECT_GT(mean(p["com_angle_deg"]), 0.0);
+  // Impact spectra: ore on ore and ore on the liner, with energies above zero.
+  ASSERT_GE(p["impact_spectra"].size(), 2u);
+  for (const auto& s : p["impact_spectra"]) {
+    EXPECT_GT(s["impacts"].get<double>(), 0.0) << s["pair"];
+    EXPECT_LT(s["dissipated_energy_j"].get<double>(), s["impact_energy_j"].get<double>());
+  }
+  EXPECT_NEAR(j["fill"]["bulk_fraction"].get<double>(),
+              200 * M_PI / 6 * 0.04 * 0.04 * 0.04 / 0.6 / j["drum"]["volume_m3"].get<double>(),
+              1e-12);
+}
+
+// Outputs of a run with checkpoints, VTK frames and time series.
+struct Outputs {
+  std::string csv, vtk_last, probes;
+};
+
+Outputs outputs(const fs::path& dir) {
+  Outputs o;
+  o.csv = read(dir / "timeseries.csv");
+  auto j = nlohmann::json::parse(read(dir / "summary.json"));
+  o.probes = j["probes"].dump() + j["steady_state"].dump() + j["simulation"].dump();
+  std::string last;
+  for (const auto& e : fs::directory_iterator(dir / "vtk")) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("particles_", 0) == 0 && n > last) last = n;
+  }
+  o.vtk_last = read(dir / "vtk" / last);
+  return o;
+}
+
+TEST(SagDem, ResumeFromACheckpointIsBitIdenticalToAnUninterruptedRun) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg,
+      small_config("[output]\nvtk_interval_s = 0.5\npng = false\ncheckpoint_interval_s = 0.7\n"));
+  const std::string speed = " --speed " + std::to_string(0.75 * kCritical);
+  // A: never stopped (writes checkpoints at 0.7, 1.4, ... s; the last one stays).
+  auto a = run_command(dem("run " + cfg.string() + speed + " --out " + (dir / "a").string() +
+                           " --quiet --threads 2"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_TRUE(fs::exists(dir / "a" / "checkpoint.sgck"));
+  // B: continued from A's last periodic checkpoint, with another thread count.
+  auto b = run_command(dem("resume " + (dir / "a" / "checkpoint.sgck").string() + " --out " +
+                           (dir / "b").string() + " --quiet --threads 1"));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  // C: interrupted by SIGINT after a moment (wherever that falls), then resumed.
+  auto c = run_command("timeout -s INT 2 " + dem("run " + cfg.string() + speed + " --out " +
+                                                 (dir / "c").string() + " --quiet"));
+  if (c.exit_code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
+  ASSERT_EQ(c.exit_code, 1) << c.err;
+  EXPECT_NE(c.err.find("interrupted by signal"), std::string::npos) << c.err;
+  ASSERT_TRUE(fs::exists(dir / "c" / "checkpoint.sgck")) << c.err;
+  auto c2 = run_command(dem("resume " + (dir / "c" / "checkpoint.sgck").string() + " --quiet"));
+  ASSERT_EQ(c2.exit_code, 0) << c2.err;
+
+  const Outputs oa = outputs(dir / "a"), ob = outputs(dir / "b"), oc = outputs(dir / "c");
+  EXPECT_FALSE(oa.csv.empty());
+  EXPECT_TRUE(oa.csv == ob.csv) << "time series differ after resume";
+  EXPECT_TRUE(oa.vtk_last == ob.vtk_last) << "final particle states differ after resume";
+  EXPECT_EQ(oa.probes, ob.probes);
+  EXPECT_TRUE(oa.csv == oc.csv) << "time series differ after SIGINT and resume";
+  EXPECT_TRUE(oa.vtk_last == oc.vtk_last);
+  EXPECT_EQ(oa.probes, oc.probes);
+  const auto jb = nlohmann::json::parse(read(dir / "b" / "summary.json"));
+  EXPECT_EQ(jb["timings"]["sessions"].get<int>(), 2);
+}
+
+TEST(SagDem, ACorruptOrForeignCheckpointIsRefused) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg,
+      replaced(small_config("[output]\nvtk = false\npng = false\ncheckpoint_interval_s = 0.3\n"),
+               "max_time_s = 2.5\naverage_s = 1.0", "max_time_s = 0.6\naverage_s = 0.3"));
+  auto a = run_command(dem("run " + cfg.string() + " --out " + (dir / "a").string() + " --quiet"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const fs::path ck = dir / "a" / "checkpoint.sgck";
+  std::string bytes = read(ck);
+  ASSERT_GT(bytes.size(), 1000u);
+  bytes[bytes.size() / 2] ^= 0x20;
+  sagmill::io::write_file_atomically(dir / "bad.sgck", bytes);
+  auto r =
+      run_command(dem("resume " + (dir / "bad.sgck").string() + " --out " + (dir / "x").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("checksum"), std::string::npos) << r.err;
+  sagmill::io::write_file_atomically(dir / "foreign.sgck", "[drum]\ndiameter_m = 6\n");
+  r = run_command(dem("resume " + (dir / "foreign.sgck").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(r.err.empty());
+  EXPECT_FALSE(fs::exists(dir / "x"));
+}
+
+TEST(SagDem, UnknownKeyIsRefusedWithTheNearestKnownOneAndNothingIsWritten) {
+  TempDir dir;
+  const fs::path cfg = dir / "bad.toml";
+  sagmill::io::write_file_atomically(cfg, small_config("[probes.dropping_zone]\nbinz = 4\n"));
+  const auto r = run_command(dem("run " + cfg.string() + " --out " + (dir / "out").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("binz"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bins"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(SagDem, OutOfRangeValuesNameTheKeyTheValueAndTheRange) {
+  TempDir dir;
+  const fs::path cfg = dir / "bad.toml";
+  sagmill::io::write_file_atomically(cfg,
+                                     replaced(small_config(), "average_s = 1.0", "average_s = -3"));
+  auto r = run_command(dem("run " + cfg.string() + " --out " + (dir / "out").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("run.average_s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("-3"), std::string::npos) << r.err;
+  sagmill::io::write_file_atomically(cfg, small_config("[probes.dropping_zone]\nr_max_r = 1.5\n"));
+  r = run_command(dem("run " + cfg.string() + " --out " + (dir / "out").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("r_max_r"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1.5"), std::string::npos) << r.err;
+  sagmill::io::write_file_atomically(cfg, small_config());
+  r = run_command(dem("run " + cfg.string() + " --speed 50 --out " + (dir / "out").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--speed 50"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("allowed range"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(SagDem, MeshCommandWritesTheDefaultDrum) {
+  TempDir dir;
+  const auto r = run_command(dem("mesh --out " + (dir / "drum.stl").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The shipped default is the paper's drum of docs/drum.md: 8160 triangles, binary STL.
+  EXPECT_EQ(fs::file_size(dir / "drum.stl"), 84u + 50u * 8160u);
+  EXPECT_NE(r.out.find("8160 triangles"), std::string::npos) << r.out;
+}
+
+TEST(SagDem, VtkFramesAndSnapshotAreWritten) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg, replaced(small_config("[output]\nvtk_interval_s = 0.25\npng = true\n"),
+                    "max_time_s = 2.5\naverage_s = 1.0", "max_time_s = 0.5\naverage_s = 0.2"));
+  const auto r = run_command(
+      dem("run " + cfg.string() + " --out " + (dir / "o").string() + " --quiet --speed 3"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string first = read(dir / "o" / "vtk" / "particles_000000.vtk");
+  EXPECT_EQ(first.rfind("# vtk DataFile Version", 0), 0u);
+  EXPECT_NE(first.find("generated by sag_dem"), std::string::npos);
+  for (const char* field : {"velocity_m_s", "radius_m", "material", "contacts"})
+    EXPECT_NE(first.find(field), std::string::npos) << field;
+  EXPECT_NE(first.find("POINTS 200 "), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "o" / "vtk" / "drum_000000.vtk"));
+  EXPECT_TRUE(fs::exists(dir / "o" / "vtk" / "particles_000002.vtk"));  // 0, 0.25, 0.5 s
+  const std::string csv = read(dir / "o" / "timeseries.csv");
+  EXPECT_EQ(csv.rfind("# generated by sag_dem", 0), 0u);
+  if (fs::exists("/usr/bin/python3") &&
+      run_command("/usr/bin/python3 -c 'import matplotlib'").exit_code == 0) {
+    EXPECT_TRUE(fs::exists(dir / "o" / "snapshot.png")) << r.err;
+  }
+}
+
+}  // namespace
