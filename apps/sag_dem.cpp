@@ -266,15 +266,14 @@ class Run {
   int loop() {
     dem::Simulation& sim = mill_->simulation();
     sim.set_record_impacts(true);
-    sim.initialize();
+    // No initialize() here: the engine is initialised by the fill or by restore_state, and a
+    // second one would rebuild (and reorder) the neighbour list, which a resumed run must not.
     const double dt = sim.time_step();
     const auto per_sample = std::max<std::uint64_t>(1, std::llround(s_.run.sample_interval_s / dt));
     const auto session_start = Clock::now();
     const std::uint64_t step0 = sim.step_count();
     std::vector<dem::ImpactEvent> impacts;
     std::vector<std::uint32_t> counts;
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
     int code = 0;
     for (;;) {
       if (g_signal != 0) {
@@ -721,10 +720,18 @@ void prepare_out(const fs::path& out) {
     throw sagmill::InputError("--out " + out.string() + ": cannot create (" + ec.message() + ")");
 }
 
+void catch_signals() {
+  // From here on SIGINT/SIGTERM only set a flag; the run checkpoints at the next sample
+  // boundary (after the fill, if it arrives during the fill) and exits with code 1.
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
 int cmd_run(const std::optional<std::string>& config, const Overrides& ov, const std::string& out,
             bool quiet) {
   Setup s = load_setup_file(config, ov);  // every key checked before any work
   prepare_out(out);
+  catch_signals();
   Run run(std::move(s), out, quiet);
   return run.start();
 }
@@ -751,6 +758,7 @@ int cmd_resume(const std::string& checkpoint, const std::optional<std::string>& 
   }
   const fs::path dir = out ? fs::path(*out) : fs::path(checkpoint).parent_path();
   prepare_out(dir.empty() ? fs::path(".") : dir);
+  catch_signals();
   Run run(std::move(s), dir.empty() ? fs::path(".") : dir, quiet);
   return run.resume(f);
 }

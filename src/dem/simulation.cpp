@@ -107,13 +107,7 @@ void Simulation::set_particle_state(std::uint64_t id, const Vec3& position, cons
 void Simulation::initialize() {
   if (materials_.size() == 0) throw InputError("DEM: no materials defined");
   model_.init(materials_);
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    const int m = walls_[w]->material();
-    if (m < 0 || static_cast<std::size_t>(m) >= materials_.size()) {
-      throw InputError("wall " + std::to_string(w) + ": material id " + std::to_string(m) +
-                       " is not defined");
-    }
-  }
+  check_wall_materials();
   // Rayleigh time of the smallest, stiffest particle.
   rayleigh_time_ = std::numeric_limits<double>::infinity();
   std::size_t critical = 0;

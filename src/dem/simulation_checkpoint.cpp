@@ -112,6 +112,16 @@ std::string setup_fingerprint(const SimulationSettings& s, std::size_t materials
   return o.str();
 }
 
+// The double arrays of the particle state, by section name (save and restore share it).
+std::vector<std::pair<std::string, std::vector<double>*>> particle_arrays(ParticleData& p) {
+  return {{"sim.p.x", &p.x},           {"sim.p.y", &p.y},       {"sim.p.z", &p.z},
+          {"sim.p.vx", &p.vx},         {"sim.p.vy", &p.vy},     {"sim.p.vz", &p.vz},
+          {"sim.p.wx", &p.wx},         {"sim.p.wy", &p.wy},     {"sim.p.wz", &p.wz},
+          {"sim.p.fx", &p.fx},         {"sim.p.fy", &p.fy},     {"sim.p.fz", &p.fz},
+          {"sim.p.tx", &p.tx},         {"sim.p.ty", &p.ty},     {"sim.p.tz", &p.tz},
+          {"sim.p.radius", &p.radius}, {"sim.p.mass", &p.mass}, {"sim.p.inertia", &p.inertia}};
+}
+
 }  // namespace
 
 void NeighborList::set_reference_positions(std::vector<double> x0, std::vector<double> y0,
@@ -119,6 +129,16 @@ void NeighborList::set_reference_positions(std::vector<double> x0, std::vector<d
   x0_ = std::move(x0);
   y0_ = std::move(y0);
   z0_ = std::move(z0);
+}
+
+void Simulation::check_wall_materials() const {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const int m = walls_[w]->material();
+    if (m < 0 || static_cast<std::size_t>(m) >= materials_.size()) {
+      throw InputError("wall " + std::to_string(w) + ": material id " + std::to_string(m) +
+                       " is not defined");
+    }
+  }
 }
 
 void Simulation::particle_contact_counts(std::vector<std::uint32_t>& out) const {
@@ -161,24 +181,8 @@ void Simulation::save_state(io::CheckpointFile& f) const {
   f.put_u64("sim.rebuilds_since_reorder", static_cast<std::uint64_t>(rebuilds_since_reorder_));
   f.put_u64("sim.rebuild_requested", rebuild_requested_ ? 1 : 0);
   // Particles, in their current order.
-  put_raw(f, "sim.p.x", p_.x);
-  put_raw(f, "sim.p.y", p_.y);
-  put_raw(f, "sim.p.z", p_.z);
-  put_raw(f, "sim.p.vx", p_.vx);
-  put_raw(f, "sim.p.vy", p_.vy);
-  put_raw(f, "sim.p.vz", p_.vz);
-  put_raw(f, "sim.p.wx", p_.wx);
-  put_raw(f, "sim.p.wy", p_.wy);
-  put_raw(f, "sim.p.wz", p_.wz);
-  put_raw(f, "sim.p.fx", p_.fx);
-  put_raw(f, "sim.p.fy", p_.fy);
-  put_raw(f, "sim.p.fz", p_.fz);
-  put_raw(f, "sim.p.tx", p_.tx);
-  put_raw(f, "sim.p.ty", p_.ty);
-  put_raw(f, "sim.p.tz", p_.tz);
-  put_raw(f, "sim.p.radius", p_.radius);
-  put_raw(f, "sim.p.mass", p_.mass);
-  put_raw(f, "sim.p.inertia", p_.inertia);
+  for (const auto& [name, v] : particle_arrays(const_cast<ParticleData&>(p_)))
+    put_raw(f, name, *v);
   put_raw(f, "sim.p.material", p_.material);
   put_raw(f, "sim.p.id", p_.id);
   put_raw(f, "sim.index_of_id", index_of_id_);
@@ -220,13 +224,7 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
   }
   if (p_.size() != 0) throw InputError("checkpoint: restore into a simulation with particles");
   model_.init(materials_);
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    const int m = walls_[w]->material();
-    if (m < 0 || static_cast<std::size_t>(m) >= materials_.size()) {
-      throw InputError("wall " + std::to_string(w) + ": material id " + std::to_string(m) +
-                       " is not defined");
-    }
-  }
+  check_wall_materials();
   dt_ = f.get_f64("sim.dt");
   rayleigh_time_ = f.get_f64("sim.rayleigh_time");
   skin_ = f.get_f64("sim.skin");
@@ -237,32 +235,15 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
   reorders_ = f.get_u64("sim.reorders");
   rebuilds_since_reorder_ = static_cast<int>(f.get_u64("sim.rebuilds_since_reorder"));
   rebuild_requested_ = f.get_u64("sim.rebuild_requested") != 0;
-  get_raw(f, "sim.p.x", p_.x);
-  get_raw(f, "sim.p.y", p_.y);
-  get_raw(f, "sim.p.z", p_.z);
-  get_raw(f, "sim.p.vx", p_.vx);
-  get_raw(f, "sim.p.vy", p_.vy);
-  get_raw(f, "sim.p.vz", p_.vz);
-  get_raw(f, "sim.p.wx", p_.wx);
-  get_raw(f, "sim.p.wy", p_.wy);
-  get_raw(f, "sim.p.wz", p_.wz);
-  get_raw(f, "sim.p.fx", p_.fx);
-  get_raw(f, "sim.p.fy", p_.fy);
-  get_raw(f, "sim.p.fz", p_.fz);
-  get_raw(f, "sim.p.tx", p_.tx);
-  get_raw(f, "sim.p.ty", p_.ty);
-  get_raw(f, "sim.p.tz", p_.tz);
-  get_raw(f, "sim.p.radius", p_.radius);
-  get_raw(f, "sim.p.mass", p_.mass);
-  get_raw(f, "sim.p.inertia", p_.inertia);
+  const auto arrays = particle_arrays(p_);
+  for (const auto& [name, v] : arrays)
+    get_raw(f, name, *v);
   get_raw(f, "sim.p.material", p_.material);
   get_raw(f, "sim.p.id", p_.id);
   get_raw(f, "sim.index_of_id", index_of_id_);
   const std::size_t n = f.get_u64("sim.particles");
-  for (const auto* v :
-       {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx, &p_.fy, &p_.fz,
-        &p_.tx, &p_.ty, &p_.tz, &p_.radius, &p_.mass, &p_.inertia}) {
-    if (v->size() != n) throw InputError("checkpoint: particle arrays of unequal length");
+  for (const auto& [name, v] : arrays) {
+    if (v->size() != n) throw InputError("checkpoint: section " + name + " has the wrong length");
   }
   if (p_.material.size() != n || p_.id.size() != n || index_of_id_.size() != n) {
     throw InputError("checkpoint: particle arrays of unequal length");

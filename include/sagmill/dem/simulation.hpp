@@ -191,6 +191,7 @@ class Simulation {
   }
   void pack_all();
 
+  void check_wall_materials() const;  // simulation_checkpoint.cpp
   void rebuild(bool reorder);
   void compute_forces(double dt_history, double kick, bool drift);
   template <RollingKind kRolling>
