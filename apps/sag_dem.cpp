@@ -201,7 +201,7 @@ class Run {
     return loop();
   }
 
-  int resume(const io::CheckpointFile& f) {
+  int resume(const io::CheckpointFile& f, bool report_only = false) {
     mill_ = std::make_unique<dem::Mill>(s_.mill);
     init_probes();
     mill_->restore_state(f);
@@ -225,6 +225,10 @@ class Run {
     const auto pw = series_.column("power_w");
     for (std::size_t k = 0; k < t.size(); ++k)
       feed_detector(t[k], ke[k], pw[k]);
+    if (report_only) {
+      finish(true);
+      return 0;
+    }
     return loop();
   }
 
@@ -281,6 +285,7 @@ class Run {
         state_.rotate_steps += sim.step_count() - step0;
         write_checkpoint();
         if (!quiet_) std::fprintf(stderr, "\n");
+        finish(true);  // a partial summary of what there is, marked as interrupted
         std::fprintf(stderr,
                      "sag_dem: interrupted by signal %d at t = %.4f s; checkpoint %s written; "
                      "continue with: sag_dem resume %s\n",
@@ -293,8 +298,9 @@ class Run {
       mill_->advance(per_sample);
       sim.take_impacts(impacts);
       if (averaging_before) spectra_.add(impacts, sim.materials());
-      const dem::ProbeSample p = dem::sample_probes(sim, s_.probes, drum_state(), counts);
+      dem::ProbeSample p = dem::sample_probes(sim, s_.probes, drum_state(), counts);
       const double t = mill_->time_s();
+      p.time_s = t;  // time since the start of rotation (the engine's includes the fill)
       series_.add(p);
       feed_detector(t, p.kinetic_energy_j, p.drum.power_w);
       if (state_.averaging) {
@@ -433,7 +439,7 @@ class Run {
             {"batches", m.batches}};
   }
 
-  nlohmann::json probes_json() const {
+  nlohmann::json probes_json(const dem::ProbeAccumulator& window_) const {
     const auto& z = s_.probes.zone;
     const double R = s_.probes.drum_radius_m;
     nlohmann::json bins = nlohmann::json::array();
@@ -516,7 +522,16 @@ class Run {
          "(omega > 0: counter-clockwise seen from +z): shoulder > 0, toe < 0"}};
   }
 
-  void finish() {
+  // Writes the outputs. `interrupted`: a run stopped by a signal (or summarised from its
+  // checkpoint) before its end; when it had not begun averaging, the probes are averaged
+  // over the last average_s of what there is, and the summary says so.
+  void finish(bool interrupted = false) {
+    const dem::ProbeAccumulator* window = &window_;
+    dem::ProbeAccumulator tail;
+    if (interrupted && window_.size() == 0) {
+      tail = series_.tail(mill_->time_s() - s_.run.average_s);
+      window = &tail;
+    }
     const dem::Simulation& sim = mill_->simulation();
     const auto fr = mill_->fill_report();
     const auto cs = mill_->charge_state();
@@ -615,13 +630,20 @@ class Run {
            {{"kinetic_energy_j", spread.size() > 0 ? spread[0] : 0.0},
             {"power_w", spread.size() > 1 ? spread[1] : 0.0}}},
           {"max_time_s", s_.run.max_time_s},
-          {"average_start_s", state_.average_start_s},
+          {"average_start_s", window == &window_ ? state_.average_start_s
+                              : tail.size() > 0  ? tail.column("t_s").front()
+                                                 : 0.0},
           {"average_end_s", mill_->time_s()},
-          {"average_samples", window_.size()},
-          {"note", state_.steady ? "probes averaged over the steady window"
-                                 : "DID NOT SETTLE within max_time_s: probes averaged over the "
-                                   "last average_s anyway"}}},
-        {"probes", probes_json()},
+          {"average_samples", window->size()},
+          {"interrupted", interrupted},
+          {"note", interrupted && !state_.averaging
+                       ? "INTERRUPTED before steady state: probes averaged over the last "
+                         "average_s of the samples so far (shoulder/toe: per-sample means)"
+                   : interrupted   ? "INTERRUPTED while averaging: probes over the samples so far"
+                   : state_.steady ? "probes averaged over the steady window"
+                                   : "DID NOT SETTLE within max_time_s: probes averaged over "
+                                     "the last average_s anyway"}}},
+        {"probes", probes_json(*window)},
         {"charge_state_final",
          {{"centre_of_mass_m", {cs.centre_of_mass.x, cs.centre_of_mass.y, cs.centre_of_mass.z}},
           {"fraction_at_shell", cs.fraction_at_shell},
@@ -736,7 +758,8 @@ int cmd_run(const std::optional<std::string>& config, const Overrides& ov, const
   return run.start();
 }
 
-int cmd_resume(const std::string& checkpoint, const std::optional<std::string>& out, bool quiet) {
+int cmd_resume(const std::string& checkpoint, const std::optional<std::string>& out, bool quiet,
+               bool report_only) {
   const io::CheckpointFile f = io::CheckpointFile::read(checkpoint);
   if (!f.has("app.kind") || f.get("app.kind") != "sag_dem run") {
     throw sagmill::InputError(checkpoint +
@@ -760,7 +783,7 @@ int cmd_resume(const std::string& checkpoint, const std::optional<std::string>& 
   prepare_out(dir.empty() ? fs::path(".") : dir);
   catch_signals();
   Run run(std::move(s), dir.empty() ? fs::path(".") : dir, quiet);
-  return run.resume(f);
+  return run.resume(f, report_only);
 }
 
 int cmd_mesh(const std::optional<std::string>& config, const std::string& out) {
@@ -815,6 +838,11 @@ int run(int argc, char** argv) {
   resume_cmd->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   resume_cmd->add_flag("--quiet", quiet, "no progress line");
 
+  auto* report_cmd = app.add_subcommand(
+      "report", "write the summary, time series and snapshot of a checkpoint (no stepping)");
+  report_cmd->add_option("checkpoint", checkpoint, "checkpoint.sgck of a run")->required();
+  report_cmd->add_option("--out", resume_out, "output folder (default: the checkpoint's)");
+
   std::string mesh_out;
   auto* mesh_cmd = app.add_subcommand("mesh", "write the drum mesh of a config (STL, OBJ, VTK)");
   mesh_cmd->add_option("config", config, "config TOML (default: data/sag_dem.toml)");
@@ -828,7 +856,8 @@ int run(int argc, char** argv) {
   }
   if (threads) omp_set_num_threads(*threads);
   if (*run_cmd) return cmd_run(config, ov, out, quiet);
-  if (*resume_cmd) return cmd_resume(checkpoint, resume_out, quiet);
+  if (*resume_cmd) return cmd_resume(checkpoint, resume_out, quiet, false);
+  if (*report_cmd) return cmd_resume(checkpoint, resume_out, true, true);
   return cmd_mesh(config, mesh_out);
 }
 

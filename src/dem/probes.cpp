@@ -381,6 +381,23 @@ std::vector<double> ProbeAccumulator::mean_band_mass() const {
   return m;
 }
 
+ProbeAccumulator ProbeAccumulator::tail(double t_from) const {
+  ProbeAccumulator out(bins_);
+  const auto first = static_cast<std::size_t>(std::lower_bound(time_.begin(), time_.end(), t_from) -
+                                              time_.begin());
+  auto cut = [&](const std::vector<double>& v) {
+    return std::vector<double>(v.begin() + static_cast<long>(first), v.end());
+  };
+  out.time_ = cut(time_);
+  for (const auto& c : columns_)
+    out.columns_.push_back(cut(c));
+  for (const auto& c : bins_all_)
+    out.bins_all_.push_back(cut(c));
+  for (const auto& c : bins_free_)
+    out.bins_free_.push_back(cut(c));
+  return out;
+}
+
 void ProbeAccumulator::clear() {
   band_sum_.clear();
   time_.clear();

@@ -165,6 +165,9 @@ class ProbeAccumulator {
   std::vector<double> bin_column(std::size_t bin, bool free_flight) const;
   /// Time-averaged charge profile at the shell (mean band_mass per bin).
   std::vector<double> mean_band_mass() const;
+  /// The samples at t ≥ t_from (scalar columns and sub-bins; the profile sum is not split,
+  /// so the tail has none).
+  ProbeAccumulator tail(double t_from) const;
   void clear();
   void save(io::CheckpointFile& f, const std::string& prefix) const;
   void restore(const io::CheckpointFile& f, const std::string& prefix);
