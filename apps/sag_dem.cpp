@@ -529,7 +529,8 @@ class Run {
     const dem::ProbeAccumulator* window = &window_;
     dem::ProbeAccumulator tail;
     if (interrupted && window_.size() == 0) {
-      tail = series_.tail(mill_->time_s() - s_.run.average_s);
+      const auto ts = series_.column("t_s");
+      tail = series_.tail((ts.empty() ? 0.0 : ts.back()) - s_.run.average_s);
       window = &tail;
     }
     const dem::Simulation& sim = mill_->simulation();
