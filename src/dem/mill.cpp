@@ -48,6 +48,31 @@ std::vector<int> shuffled_kinds(std::vector<double>& d, std::size_t ore_count, i
   return kind;
 }
 
+// A flat end plate of the cylinder drum, z = z0 with normal ±z into the drum, turning with
+// the drum: wall velocity ω ẑ × r at the contact point.
+class EndPlate : public Wall {
+ public:
+  EndPlate(double z0, double normal_z, double radius, int material, const double* omega)
+      : z0_(z0), nz_(normal_z), radius_(radius), material_(material), omega_(omega) {}
+  int material() const override { return material_; }
+  void find_contacts(std::size_t, const Vec3& c, double r,
+                     std::vector<WallContact>& out) const override {
+    const double s = (c.z - z0_) * nz_;
+    if (!(s < r) || !(s > -r) || std::hypot(c.x, c.y) > radius_) return;
+    WallContact w;
+    w.normal = {0.0, 0.0, nz_};
+    w.point = {c.x, c.y, z0_};
+    w.overlap = r - s;
+    w.wall_velocity = {-*omega_ * c.y, *omega_ * c.x, 0.0};
+    out.push_back(w);
+  }
+
+ private:
+  double z0_, nz_, radius_;
+  int material_;
+  const double* omega_;
+};
+
 std::string pct(double f) {
   std::ostringstream s;
   s.precision(3);
@@ -134,7 +159,11 @@ MillSpec read_mill_spec(const io::ConfigSection& root, const std::filesystem::pa
   s.driven = frame.mode() == RotatingFrame::Mode::driven;
   s.speed = s.driven ? OmegaSchedule::constant(frame.omega()) : frame.schedule();
 
-  s.simulation = read_simulation_settings(root.section("simulation"));
+  const io::ConfigSection sim = root.section("simulation");
+  s.simulation = read_simulation_settings(sim);
+  if (!sim.has("skin_fraction") && !sim.has("skin_m")) {
+    s.simulation.skin_fraction = mill_simulation_defaults().skin_fraction;
+  }
   s.stale_rebuild_fraction =
       root.section("simulation")
           .get_double("stale_rebuild_fraction", s.stale_rebuild_fraction, {0.0, 1.0});
@@ -204,8 +233,8 @@ Mill::Mill(const MillSpec& spec) : spec_(spec) {
     cylinder_wall_ = wall.get();
     wall_index_ = sim_->add_wall(std::move(wall));
     if (spec_.drum.end_walls) {
-      sim_->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, liner_));
-      sim_->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, length_}, Vec3{0, 0, -1}, liner_));
+      sim_->add_wall(std::make_unique<EndPlate>(0.0, 1.0, radius_, liner_, &plate_omega_));
+      sim_->add_wall(std::make_unique<EndPlate>(length_, -1.0, radius_, liner_, &plate_omega_));
     }
   }
   frame_ = RotatingFrame();  // at rest until fill() is done
@@ -271,6 +300,7 @@ void Mill::hook(double engine_time) {
     }
   } else if (cylinder_wall_ != nullptr) {
     cylinder_wall_->set_angular_velocity(frame_.omega());
+    plate_omega_ = frame_.omega();
   }
 }
 
@@ -451,7 +481,9 @@ void Mill::rotate(double duration_s, double sample_every_s) {
   if (!(duration_s >= 0.0) || !(sample_every_s > 0.0)) {
     throw InputError("mill: rotate needs a duration ≥ 0 and a positive sample interval");
   }
-  sim_->initialize();
+  // (initialize() again would force a rebuild and reorder: results would then depend on
+  // how a run is cut into rotate() calls.)
+  if (!(sim_->time_step() > 0.0)) sim_->initialize();
   const double dt = sim_->time_step();
   const auto every = std::max<std::uint64_t>(1, std::llround(sample_every_s / dt));
   const auto total = static_cast<std::uint64_t>(std::llround(duration_s / dt));
@@ -485,8 +517,10 @@ double Mill::time_s() const {
 }
 
 double Mill::drum_torque_z_n_m() const {
-  // The drum wall only: the cylinder's end planes (if any) stand still and take no power.
-  return -sim_->wall_load(wall_index_).torque.z;
+  double t = 0.0;  // the drum wall and, for the cylinder, its end plates
+  for (std::size_t w = wall_index_; w < sim_->wall_count(); ++w)
+    t -= sim_->wall_load(w).torque.z;
+  return t;
 }
 
 double Mill::drum_power_w() const {
@@ -494,7 +528,10 @@ double Mill::drum_power_w() const {
 }
 
 double Mill::contact_power_w() const {
-  return sim_->wall_load(wall_index_).power;
+  double p = 0.0;
+  for (std::size_t w = wall_index_; w < sim_->wall_count(); ++w)
+    p += sim_->wall_load(w).power;
+  return p;
 }
 
 double Mill::power_mismatch_w() const {
