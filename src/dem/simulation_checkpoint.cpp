@@ -98,17 +98,17 @@ class ByteReader {
   std::size_t at_ = 0;
 };
 
-// What the set-up must agree on for a state to be restorable into it.
+// What the set-up must agree on for a state to be restorable into it. The Verlet skin is
+// not in it: the skin in use travels with the state ("sim.skin").
 std::string setup_fingerprint(const SimulationSettings& s, std::size_t materials,
                               std::size_t walls) {
   std::ostringstream o;
   o.precision(17);
   o << "gravity " << s.gravity.x << ' ' << s.gravity.y << ' ' << s.gravity.z << "; time_step "
-    << s.time_step << "; rayleigh_fraction " << s.rayleigh_fraction << "; skin " << s.skin
-    << "; skin_fraction " << s.skin_fraction << "; reorder_every " << s.reorder_every
-    << "; max_overlap_fraction " << s.max_overlap_fraction << "; model " << s.model.normal << '/'
-    << s.model.damping << '/' << s.model.tangential << '/' << s.model.rolling << "; materials "
-    << materials << "; walls " << walls;
+    << s.time_step << "; rayleigh_fraction " << s.rayleigh_fraction << "; reorder_every "
+    << s.reorder_every << "; max_overlap_fraction " << s.max_overlap_fraction << "; model "
+    << s.model.normal << '/' << s.model.damping << '/' << s.model.tangential << '/'
+    << s.model.rolling << "; materials " << materials << "; walls " << walls;
   return o.str();
 }
 
@@ -218,8 +218,14 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
                      " is not the supported " + std::to_string(kStateFormat));
   }
   const std::string want = setup_fingerprint(settings_, materials_.size(), walls_.size());
-  if (f.get("sim.setup") != want) {
-    throw InputError("checkpoint: saved for a different engine set-up (" + f.get("sim.setup") +
+  std::string have = f.get("sim.setup");
+  // States of earlier builds named the skin settings too; the skin comes from the state.
+  const auto skin = have.find("; skin "), next = have.find("; reorder_every");
+  if (skin != std::string::npos && next != std::string::npos && skin < next) {
+    have.erase(skin, next - skin);
+  }
+  if (have != want) {
+    throw InputError("checkpoint: saved for a different engine set-up (" + have +
                      ") than this one (" + want + ")");
   }
   if (p_.size() != 0) throw InputError("checkpoint: restore into a simulation with particles");
@@ -411,6 +417,7 @@ void Mill::restore_state(const io::CheckpointFile& f) {
   if (report_.inserted != sim_->particles().size()) {
     throw InputError("checkpoint: the charge does not match the configured mill");
   }
+  plate_omega_ = frame_.omega();  // the cylinder's end plates follow the frame (set each step)
   filled_ = true;
   rotating_ = true;
 }
