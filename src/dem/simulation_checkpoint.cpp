@@ -112,14 +112,25 @@ std::string setup_fingerprint(const SimulationSettings& s, std::size_t materials
   return o.str();
 }
 
-// The double arrays of the particle state, by section name (save and restore share it).
-std::vector<std::pair<std::string, std::vector<double>*>> particle_arrays(ParticleData& p) {
-  return {{"sim.p.x", &p.x},           {"sim.p.y", &p.y},       {"sim.p.z", &p.z},
-          {"sim.p.vx", &p.vx},         {"sim.p.vy", &p.vy},     {"sim.p.vz", &p.vz},
-          {"sim.p.wx", &p.wx},         {"sim.p.wy", &p.wy},     {"sim.p.wz", &p.wz},
-          {"sim.p.fx", &p.fx},         {"sim.p.fy", &p.fy},     {"sim.p.fz", &p.fz},
-          {"sim.p.tx", &p.tx},         {"sim.p.ty", &p.ty},     {"sim.p.tz", &p.tz},
-          {"sim.p.radius", &p.radius}, {"sim.p.mass", &p.mass}, {"sim.p.inertia", &p.inertia}};
+// Every array of the particle state and of the neighbour list, by section name: save and
+// restore visit the same list, so they cannot drift apart.
+template <class F>
+void visit_particle_arrays(ParticleData& p, F&& f) {
+  f("sim.p.x", p.x), f("sim.p.y", p.y), f("sim.p.z", p.z);
+  f("sim.p.vx", p.vx), f("sim.p.vy", p.vy), f("sim.p.vz", p.vz);
+  f("sim.p.wx", p.wx), f("sim.p.wy", p.wy), f("sim.p.wz", p.wz);
+  f("sim.p.fx", p.fx), f("sim.p.fy", p.fy), f("sim.p.fz", p.fz);
+  f("sim.p.tx", p.tx), f("sim.p.ty", p.ty), f("sim.p.tz", p.tz);
+  f("sim.p.radius", p.radius), f("sim.p.mass", p.mass), f("sim.p.inertia", p.inertia);
+  f("sim.p.material", p.material), f("sim.p.id", p.id);
+}
+
+template <class F>
+void visit_list_arrays(NeighborList& nl, F&& f) {
+  f("sim.nl.offsets", nl.offsets), f("sim.nl.neighbors", nl.neighbors);
+  f("sim.nl.shear", nl.shear), f("sim.nl.roll", nl.roll), f("sim.nl.touching", nl.touching);
+  f("sim.nl.reaction", nl.reaction), f("sim.nl.reaction_index", nl.reaction_index);
+  f("sim.nl.partner_offsets", nl.partner_offsets), f("sim.nl.partner_slots", nl.partner_slots);
 }
 
 }  // namespace
@@ -181,21 +192,11 @@ void Simulation::save_state(io::CheckpointFile& f) const {
   f.put_u64("sim.rebuilds_since_reorder", static_cast<std::uint64_t>(rebuilds_since_reorder_));
   f.put_u64("sim.rebuild_requested", rebuild_requested_ ? 1 : 0);
   // Particles, in their current order.
-  for (const auto& [name, v] : particle_arrays(const_cast<ParticleData&>(p_)))
-    put_raw(f, name, *v);
-  put_raw(f, "sim.p.material", p_.material);
-  put_raw(f, "sim.p.id", p_.id);
+  auto put = [&](const char* name, const auto& v) { put_raw(f, name, v); };
+  visit_particle_arrays(const_cast<ParticleData&>(p_), put);  // read only
   put_raw(f, "sim.index_of_id", index_of_id_);
   // Neighbour list with its history and the reference positions of the skin test.
-  put_raw(f, "sim.nl.offsets", nl_.offsets);
-  put_raw(f, "sim.nl.neighbors", nl_.neighbors);
-  put_raw(f, "sim.nl.shear", nl_.shear);
-  put_raw(f, "sim.nl.roll", nl_.roll);
-  put_raw(f, "sim.nl.touching", nl_.touching);
-  put_raw(f, "sim.nl.reaction", nl_.reaction);
-  put_raw(f, "sim.nl.reaction_index", nl_.reaction_index);
-  put_raw(f, "sim.nl.partner_offsets", nl_.partner_offsets);
-  put_raw(f, "sim.nl.partner_slots", nl_.partner_slots);
+  visit_list_arrays(const_cast<NeighborList&>(nl_), put);
   const std::size_t nref = nl_.offsets.empty() ? 0 : p_.size();
   f.put("sim.nl.x0",
         std::string(reinterpret_cast<const char*>(nl_.reference_x()), nref * sizeof(double)));
@@ -241,17 +242,15 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
   reorders_ = f.get_u64("sim.reorders");
   rebuilds_since_reorder_ = static_cast<int>(f.get_u64("sim.rebuilds_since_reorder"));
   rebuild_requested_ = f.get_u64("sim.rebuild_requested") != 0;
-  const auto arrays = particle_arrays(p_);
-  for (const auto& [name, v] : arrays)
-    get_raw(f, name, *v);
-  get_raw(f, "sim.p.material", p_.material);
-  get_raw(f, "sim.p.id", p_.id);
-  get_raw(f, "sim.index_of_id", index_of_id_);
   const std::size_t n = f.get_u64("sim.particles");
-  for (const auto& [name, v] : arrays) {
-    if (v->size() != n) throw InputError("checkpoint: section " + name + " has the wrong length");
-  }
-  if (p_.material.size() != n || p_.id.size() != n || index_of_id_.size() != n) {
+  visit_particle_arrays(p_, [&](const char* name, auto& v) {
+    get_raw(f, name, v);
+    if (v.size() != n) {
+      throw InputError(std::string("checkpoint: section ") + name + " has the wrong length");
+    }
+  });
+  get_raw(f, "sim.index_of_id", index_of_id_);
+  if (index_of_id_.size() != n) {
     throw InputError("checkpoint: particle arrays of unequal length");
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -262,15 +261,7 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
     }
   }
   nl_.rolling_history = model_.rolling() == RollingKind::epsd;
-  get_raw(f, "sim.nl.offsets", nl_.offsets);
-  get_raw(f, "sim.nl.neighbors", nl_.neighbors);
-  get_raw(f, "sim.nl.shear", nl_.shear);
-  get_raw(f, "sim.nl.roll", nl_.roll);
-  get_raw(f, "sim.nl.touching", nl_.touching);
-  get_raw(f, "sim.nl.reaction", nl_.reaction);
-  get_raw(f, "sim.nl.reaction_index", nl_.reaction_index);
-  get_raw(f, "sim.nl.partner_offsets", nl_.partner_offsets);
-  get_raw(f, "sim.nl.partner_slots", nl_.partner_slots);
+  visit_list_arrays(nl_, [&](const char* name, auto& v) { get_raw(f, name, v); });
   std::vector<double> x0, y0, z0;
   get_raw(f, "sim.nl.x0", x0);
   get_raw(f, "sim.nl.y0", y0);
