@@ -346,6 +346,10 @@ class Run {
 
   void progress(double t, std::uint64_t steps, double wall) {
     if (quiet_) return;
+    const auto now = Clock::now();
+    if (printed_ && now - last_print_ < std::chrono::milliseconds(250)) return;  // ≤ 4 Hz
+    printed_ = true;
+    last_print_ = now;
     const double end =
         state_.averaging ? state_.average_start_s + s_.run.average_s : s_.run.max_time_s;
     const double rate = wall > 0.0 ? static_cast<double>(steps) / wall : 0.0;
@@ -733,6 +737,8 @@ class Run {
   std::unique_ptr<dem::SteadyStateDetector> detector_;
   double schedule_end_s_ = 0.0;
   double start_t_ = -1.0;
+  bool printed_ = false;
+  Clock::time_point last_print_;
   LoopState state_;
 };
 
