@@ -441,8 +441,8 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
           }
           if (record_impacts_ && onset) {
             const double vn = dot(vi - wc.wall_velocity, wc.normal);
-            impacts_[chunk].push_back({p_.material[i], wall_material_[w], static_cast<int>(w),
-                                       0.5 * mi * vn * vn});
+            impacts_[chunk].push_back(
+                {p_.material[i], wall_material_[w], static_cast<int>(w), 0.5 * mi * vn * vn});
           }
           if (wc.overlap > max_ov * ri && faults_[chunk].what.empty()) {
             faults_[chunk].what = overlap_fault(i, "wall " + std::to_string(w), wc.overlap, ri);

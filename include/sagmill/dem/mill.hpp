@@ -32,7 +32,7 @@
 namespace sagmill::io {
 class ConfigSection;
 class CheckpointFile;
-}
+}  // namespace sagmill::io
 
 namespace sagmill::dem {
 

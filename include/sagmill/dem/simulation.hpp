@@ -19,7 +19,7 @@
 namespace sagmill::io {
 class ConfigSection;
 class CheckpointFile;
-}
+}  // namespace sagmill::io
 
 namespace sagmill::dem {
 
