@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "sagmill/io/atomic_file.hpp"
+#include "sagmill/io/error.hpp"
 
 namespace sagmill::test {
 
@@ -31,6 +32,15 @@ std::string app_path(const std::string& name) {
 
 std::string data_path(const std::string& relative) {
   return std::string(SAGMILL_TEST_DATA_DIR) + "/" + relative;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 TempDir::TempDir() {

@@ -1,6 +1,7 @@
 #pragma once
 // Small helpers for tests that run the apps as a user would.
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace sagmill::test {
@@ -19,6 +20,9 @@ std::string app_path(const std::string& name);
 
 /// Absolute path of a file under the source tree's data/.
 std::string data_path(const std::string& relative);
+
+/// The message of the sagmill::InputError that `f` throws, or "" when it throws none.
+std::string error_of(const std::function<void()>& f);
 
 /// A fresh, empty folder removed at destruction.
 class TempDir {

@@ -15,15 +15,7 @@ namespace {
 using namespace sagmill::dem;
 using sagmill::InputError;
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using sagmill::test::error_of;
 
 TEST(Materials, BadBulkPropertiesAreRejectedWithTheValue) {
   MaterialTable t;

@@ -5,6 +5,7 @@
 
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -12,14 +13,7 @@ using sagmill::InputError;
 using sagmill::io::Config;
 using sagmill::io::Range;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using sagmill::test::error_of;
 
 TEST(Config, ReadsTypedValuesWithDefaults) {
   const auto cfg = Config::parse(
