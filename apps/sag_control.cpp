@@ -257,13 +257,9 @@ int run(int argc, char** argv) {
   tune_cmd->add_option("--c-range", cb, "bounds of c: LO HI")->expected(2);
   tune_cmd->add_option("--k-range", kb, "bounds of k: LO HI")->expected(2);
   tune_cmd->add_option("--epsilon-range", eb, "bounds of epsilon: LO HI")->expected(2);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? sagmill::app::kOk : sagmill::app::kBadInput;
-  }
+  if (const auto code = sagmill::app::parse_command_line(app, argc, argv)) return *code;
   if (version) {
-    std::cout << kTool << ' ' << sagmill::io::provenance_json(kTool, "").dump() << '\n';
+    sagmill::app::print_version(kTool);
     return 0;
   }
   ctl::ScenarioOverrides ov{controller, duration, period, model};

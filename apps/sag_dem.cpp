@@ -821,7 +821,9 @@ int run(int argc, char** argv) {
   CLI::App app{
       "sag_dem: one DEM run of a SAG mill charge at one speed (or a speed schedule): dropping "
       "zone NZ, power, shoulder/toe, impact spectra, VTK output, checkpoints"};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
+  bool version = false;
+  app.add_flag("--version", version, "print the version and exit");
   std::optional<std::string> config;
   Overrides ov;
   std::string out = "sag_dem_out";
@@ -855,11 +857,14 @@ int run(int argc, char** argv) {
   mesh_cmd->add_option("config", config, "config TOML (default: data/sag_dem.toml)");
   mesh_cmd->add_option("--out", mesh_out, "drum.stl | drum.obj | drum.vtk")->required();
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : sagmill::app::kBadInput;
+  if (const auto code = sagmill::app::parse_command_line(app, argc, argv)) return *code;
+  if (version) {
+    sagmill::app::print_version("sag_dem");
+    return sagmill::app::kOk;
+  }
+  if (app.get_subcommands().empty()) {
+    std::cerr << app.help();
+    return sagmill::app::kBadInput;
   }
   if (threads) omp_set_num_threads(*threads);
   if (*run_cmd) return cmd_run(config, ov, out, quiet);

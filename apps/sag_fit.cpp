@@ -162,13 +162,9 @@ int run(int argc, char** argv) {
   predict->add_option("--level", pa.level, "confidence level of intervals")->capture_default_str();
   predict->add_flag("--json", pa.json, "print JSON");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? sagmill::app::kOk : sagmill::app::kBadInput;
-  }
+  if (const auto code = sagmill::app::parse_command_line(app, argc, argv)) return *code;
   if (version) {
-    std::cout << "sag_fit " << io::provenance_json("sag_fit", "").dump() << '\n';
+    sagmill::app::print_version("sag_fit");
     return sagmill::app::kOk;
   }
   if (fit->parsed()) return run_fit(fa);

@@ -102,13 +102,9 @@ int run(int argc, char** argv) {
   app.add_option("--gravity", gravity, "gravitational acceleration (m/s^2)");
   app.add_flag("--json", json, "print JSON instead of a text table");
   app.add_flag("--version", version, "print the version and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? sagmill::app::kOk : sagmill::app::kBadInput;
-  }
+  if (const auto code = sagmill::app::parse_command_line(app, argc, argv)) return *code;
   if (version) {
-    std::cout << "sag_theory " << sagmill::io::provenance_json("sag_theory", "").dump() << '\n';
+    sagmill::app::print_version("sag_theory");
     return 0;
   }
 
