@@ -181,6 +181,18 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     bucket_sort(cell_of_, ncells, cell_start_, cell_items_);
   }
   const std::vector<std::uint64_t>& old_ids = permuted ? old_ids_ : p.id;
+  // What the search reads of a candidate, copied in cell order: one sequential stream
+  // instead of five gathers per candidate.
+  cell_data_.resize(n);
+  {
+    const auto nn = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (nn >= detail::kParallelMin)
+    for (long q = 0; q < nn; ++q) {
+      const std::uint32_t j = cell_items_[static_cast<std::size_t>(q)];
+      cell_data_[static_cast<std::size_t>(q)] = {p.x[j], p.y[j], p.z[j], p.radius[j], p.id[j], j};
+    }
+  }
+  const CellItem* items = cell_data_.data();
 
   const bool with_roll = rolling_history;
   const bool old_roll = old_roll_.size() == old_neighbors_.size() && !old_roll_.empty();
@@ -194,6 +206,11 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     out.roll.clear();
     out.touch.clear();
     auto& cand = out.candidates;
+    // Locals, not captured references: the candidate push may call the allocator, after
+    // which the compiler would reload every captured value inside the hot loop.
+    const double sk = skin;
+    const CellItem* const cells = items;
+    const std::uint32_t* const start = cell_start_.data();
     for (std::size_t i = begin; i < end; ++i) {
       const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
       const std::uint64_t idi = p.id[i];
@@ -207,14 +224,14 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
           const long row = (ax * dims[1] + ay) * dims[2];
           const long z0 = std::max(cz - 1, 0L), z1 = std::min(cz + 1, dims[2] - 1);
           // The z-neighbours of a row are adjacent cells: one contiguous item range.
-          const std::uint32_t kb = cell_start_[static_cast<std::size_t>(row + z0)];
-          const std::uint32_t ke = cell_start_[static_cast<std::size_t>(row + z1 + 1)];
+          const std::uint32_t kb = start[static_cast<std::size_t>(row + z0)];
+          const std::uint32_t ke = start[static_cast<std::size_t>(row + z1 + 1)];
           for (std::uint32_t k = kb; k < ke; ++k) {
-            const std::uint32_t j = cell_items_[k];
-            if (p.id[j] <= idi) continue;
-            const double dx = xi - p.x[j], dy = yi - p.y[j], dz = zi - p.z[j];
-            const double cut = ri + p.radius[j] + skin;
-            if (dx * dx + dy * dy + dz * dz < cut * cut) cand.emplace_back(p.id[j], j);
+            // Distance first: it rejects ~85 % of the candidates, the id test half.
+            const CellItem& c = cells[k];
+            const double dx = xi - c.x, dy = yi - c.y, dz = zi - c.z;
+            const double cut = ri + c.r + sk;
+            if (dx * dx + dy * dy + dz * dz < cut * cut && c.id > idi) cand.emplace_back(c.id, c.j);
           }
         }
       }
@@ -286,8 +303,9 @@ std::size_t NeighborList::bytes() const {
   std::size_t b = cap(offsets) + cap(neighbors) + cap(shear) + cap(roll) + cap(touching) +
                   cap(reaction) + cap(reaction_index) + cap(partner_offsets) + cap(partner_slots) +
                   cap(x0_) + cap(y0_) + cap(z0_) + cap(cell_of_) + cap(cell_start_) +
-                  cap(cell_items_) + cap(count_) + cap(old_offsets_) + cap(old_neighbors_) +
-                  cap(old_shear_) + cap(old_roll_) + cap(old_touching_) + cap(old_ids_);
+                  cap(cell_items_) + cap(cell_data_) + cap(count_) + cap(old_offsets_) +
+                  cap(old_neighbors_) + cap(old_shear_) + cap(old_roll_) + cap(old_touching_) +
+                  cap(old_ids_);
   for (const auto& c : chunks_) {
     b += cap(c.nbr) + cap(c.shear) + cap(c.roll) + cap(c.touch) + cap(c.candidates);
   }

@@ -171,9 +171,27 @@ void Simulation::rebuild(bool reorder) {
   for (auto& w : walls_) {
     w->rebuild(p_.size(), p_.x.data(), p_.y.data(), p_.z.data(), p_.radius.data(), skin_);
   }
+  update_wall_reach();
   ++rebuilds_;
   ++rebuilds_since_reorder_;
   rebuild_requested_ = false;
+}
+
+void Simulation::update_wall_reach() {
+  const std::size_t n = p_.size();
+  wall_reach_.assign(n, 0);
+  if (n == 0 || nl_.size() != n) return;
+  // The reference positions are the centres at the last build, which a checkpoint keeps,
+  // so a restored run recomputes exactly the same masks.
+  const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
+  for (std::size_t w = 0; w < walls_.size() && w < 64; ++w) {
+    reach_scratch_.assign(n, 0);
+    walls_[w]->mark_reachable(n, x0, y0, z0, p_.radius.data(), skin_, reach_scratch_.data());
+    const std::uint64_t bit = std::uint64_t{1} << w;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (reach_scratch_[i] != 0) wall_reach_[i] |= bit;
+    }
+  }
 }
 
 void Simulation::pack_all() {
@@ -221,9 +239,12 @@ void Simulation::step(std::uint64_t n) {
     time_ += dt_;
     ++step_;
     if (hook_) hook_(*this, time_);
-    for (auto& w : walls_)
+    bool wall_moved = false;
+    for (auto& w : walls_) {
       w->set_time(time_);
-    if (rebuild_requested_ || moved2 > limit2) {
+      wall_moved = wall_moved || w->needs_rebuild();
+    }
+    if (rebuild_requested_ || wall_moved || moved2 > limit2) {
       const bool reorder =
           settings_.reorder_every > 0 && rebuilds_since_reorder_ >= settings_.reorder_every;
       rebuild(reorder);
@@ -296,25 +317,28 @@ std::string Simulation::overlap_fault(std::size_t i, const std::string& other, d
 
 template <RollingKind kRolling>
 void Simulation::pair_forces(double dt) {
-  const PairCoefficients* table = model_.table();
-  const std::size_t nm = model_.material_count();
-  const double max_ov = settings_.max_overlap_fraction;
-  const std::uint32_t* off = nl_.offsets.data();
-  const std::uint32_t* nbr = nl_.neighbors.data();
-  Spring* shear = nl_.shear.data();
-  Spring* roll = nl_.roll.data();  // empty unless EPSD
-  std::uint8_t* touching = nl_.touching.data();
-  PairReaction* reaction = nl_.reaction.data();
-  const std::uint32_t* reaction_index = nl_.reaction_index.data();
-  const KernelPos* pos = kpos_.data();
-  const std::size_t nslots = nl_.pair_count();
-  constexpr std::size_t kPrefetch = 8;
-  const KernelDyn* dyn = kdyn_.data();
-  const std::int32_t* mat = p_.material.data();
-  double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
-  double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
-
   for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    // Everything the loop reads is a local of the chunk: through the lambda's captured
+    // references the compiler must reload each pointer after every store (the byte-wide
+    // `touching` store may alias anything), which cost ~15 % of the pair pass.
+    const PairCoefficients* table = model_.table();
+    const std::size_t nm = model_.material_count();
+    const bool record = record_impacts_;
+    const double max_ov = settings_.max_overlap_fraction;
+    const std::uint32_t* off = nl_.offsets.data();
+    const std::uint32_t* nbr = nl_.neighbors.data();
+    Spring* shear = nl_.shear.data();
+    Spring* roll = nl_.roll.data();  // empty unless EPSD
+    std::uint8_t* touching = nl_.touching.data();
+    PairReaction* reaction = nl_.reaction.data();
+    const std::uint32_t* reaction_index = nl_.reaction_index.data();
+    const KernelPos* pos = kpos_.data();
+    const std::size_t nslots = nl_.pair_count();
+    constexpr std::size_t kPrefetch = 8;
+    const KernelDyn* dyn = kdyn_.data();
+    const std::int32_t* mat = p_.material.data();
+    double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
+    double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
     std::size_t contacts = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const KernelPos pi = pos[i];
@@ -378,7 +402,7 @@ void Simulation::pair_forces(double dt) {
         t += c.rolling - nt * ci;
         const Vec3 tj = -(c.rolling + nt * cj);
         reaction[reaction_index[s]] = {{-c.force.x, -c.force.y, -c.force.z}, {tj.x, tj.y, tj.z}};
-        if (record_impacts_ && !touching[s]) {
+        if (record && !touching[s]) {
           const double vn = dot(k.v_rel, k.n);
           impacts_[chunk].push_back({mat[i], mat[j], -1, 0.5 * k.m_eff * vn * vn});
         }
@@ -392,109 +416,140 @@ void Simulation::pair_forces(double dt) {
   });
 }
 
+// Out of line: most particles touch no wall, and inlined this would crowd the gather loop.
+template <RollingKind kRolling>
+[[gnu::noinline]] void Simulation::wall_forces(std::size_t chunk, std::size_t i, double dt, Vec3& f,
+                                               Vec3& t) {
+  const std::uint64_t reach = wall_reach_[i];
+  const std::size_t nwalls = walls_.size();
+  Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+  auto& out = wall_chunk_out_[chunk];
+  const Vec3 xi = p_.position(i);
+  const double ri = p_.radius[i], mi = p_.mass[i];
+  const Vec3 vi = p_.velocity(i), wi = p_.angular_velocity(i);
+  sc.contacts.clear();
+  sc.wall_of.clear();
+  for (std::size_t w = 0; w < nwalls; ++w) {
+    if (w < 64 && ((reach >> w) & 1U) == 0) continue;
+    walls_[w]->find_contacts(i, xi, ri, sc.contacts);
+    sc.wall_of.resize(sc.contacts.size(), static_cast<std::uint32_t>(w));
+  }
+  const PairCoefficients* row =
+      model_.table() + static_cast<std::size_t>(p_.material[i]) * model_.material_count();
+  const double max_ov = settings_.max_overlap_fraction;
+  const std::uint32_t ob = wall_offsets_[i], oe = wall_offsets_[i + 1];
+  for (std::size_t q = 0; q < sc.contacts.size(); ++q) {
+    const WallContact& wc = sc.contacts[q];
+    const std::uint32_t w = sc.wall_of[q];
+    WallEntry e{w, wc.feature, ContactHistory{}, {}, {}, 0.0};
+    bool onset = true;
+    for (std::uint32_t o = ob; o < oe; ++o) {
+      if (wall_entries_[o].wall == w && wall_entries_[o].feature == wc.feature) {
+        e.history = wall_entries_[o].history;
+        onset = false;
+        break;
+      }
+    }
+    if (record_impacts_ && onset) {
+      const double vn = dot(vi - wc.wall_velocity, wc.normal);
+      impacts_[chunk].push_back(
+          {p_.material[i], wall_material_[w], static_cast<int>(w), 0.5 * mi * vn * vn});
+    }
+    if (wc.overlap > max_ov * ri && faults_[chunk].what.empty()) {
+      faults_[chunk].what = overlap_fault(i, "wall " + std::to_string(w), wc.overlap, ri);
+    }
+    ContactKinematics k;
+    k.n = wc.normal;
+    k.overlap = wc.overlap;
+    const double ci = ri - wc.overlap;
+    k.v_rel = vi - wc.wall_velocity;
+    k.arm_omega = wi * ci;
+    k.omega_rel = wi;
+    k.r_eff = ri;
+    k.m_eff = mi;
+    k.i_roll = p_.inertia[i] + mi * ri * ri;
+    const ContactForces c =
+        evaluate_contact<kRolling>(row[wall_material_[w]], k, dt, e.history.shear, e.history.roll);
+    f += c.force;
+    t += c.rolling - cross(k.n, c.tangential) * ci;
+    e.force = c.force;
+    e.torque = cross(wc.point, -c.force) - c.rolling;
+    e.power = dot(c.force, wc.wall_velocity);
+    out.push_back(e);
+  }
+  wall_count_[i] = static_cast<std::uint32_t>(sc.contacts.size());
+}
+
 template <RollingKind kRolling>
 void Simulation::gather_forces(double dt, double kick, bool drift) {
-  const PairCoefficients* table = model_.table();
-  const std::size_t nm = model_.material_count();
-  const double max_ov = settings_.max_overlap_fraction;
-  const Vec3 g = settings_.gravity;
-  const std::uint32_t* poff = nl_.partner_offsets.data();
-  const PairReaction* reaction = nl_.reaction.data();
-  const std::size_t nwalls = walls_.size();
-  const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
-
+  const bool many_walls = walls_.size() > 64;
   for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    // Locals, not captured references, for the same reason as in pair_forces; the rare
+    // wall contacts live in wall_forces so that this loop keeps its registers.
+    const Vec3 g = settings_.gravity;
+    const double step = dt_;
+    const std::uint32_t* poff = nl_.partner_offsets.data();
+    const PairReaction* reaction = nl_.reaction.data();
+    const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
+    const std::uint64_t* wall_reach = wall_reach_.data();
+    std::uint32_t* wall_count = wall_count_.data();
+    const double *radius = p_.radius.data(), *mass = p_.mass.data(), *inertia = p_.inertia.data();
+    double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
+    double *vx = p_.vx.data(), *vy = p_.vy.data(), *vz = p_.vz.data();
+    double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
+    double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
+    double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
+    KernelPos* kpos = kpos_.data();
+    KernelDyn* kdyn = kdyn_.data();
     double moved2 = 0.0;
-    Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-    auto& out = wall_chunk_out_[chunk];
-    out.clear();
+    wall_chunk_out_[chunk].clear();
     for (std::size_t i = begin; i < end; ++i) {
-      Vec3 f{p_.fx[i], p_.fy[i], p_.fz[i]}, t{p_.tx[i], p_.ty[i], p_.tz[i]};
+      Vec3 f{fx[i], fy[i], fz[i]}, t{tx[i], ty[i], tz[i]};
       for (std::uint32_t k = poff[i]; k < poff[i + 1]; ++k) {
         f += Vec3{reaction[k].f[0], reaction[k].f[1], reaction[k].f[2]};
         t += Vec3{reaction[k].t[0], reaction[k].t[1], reaction[k].t[2]};
       }
-      const Vec3 xi = p_.position(i);
-      const double ri = p_.radius[i], mi = p_.mass[i];
-      const Vec3 vi = p_.velocity(i), wi = p_.angular_velocity(i);
-      std::uint32_t count = 0;
-      if (nwalls > 0) {
-        sc.contacts.clear();
-        sc.wall_of.clear();
-        for (std::size_t w = 0; w < nwalls; ++w) {
-          walls_[w]->find_contacts(i, xi, ri, sc.contacts);
-          sc.wall_of.resize(sc.contacts.size(), static_cast<std::uint32_t>(w));
-        }
-        const PairCoefficients* row = table + static_cast<std::size_t>(p_.material[i]) * nm;
-        const std::uint32_t ob = wall_offsets_[i], oe = wall_offsets_[i + 1];
-        for (std::size_t q = 0; q < sc.contacts.size(); ++q) {
-          const WallContact& wc = sc.contacts[q];
-          const std::uint32_t w = sc.wall_of[q];
-          WallEntry e{w, wc.feature, ContactHistory{}, {}, {}, 0.0};
-          bool onset = true;
-          for (std::uint32_t o = ob; o < oe; ++o) {
-            if (wall_entries_[o].wall == w && wall_entries_[o].feature == wc.feature) {
-              e.history = wall_entries_[o].history;
-              onset = false;
-              break;
-            }
-          }
-          if (record_impacts_ && onset) {
-            const double vn = dot(vi - wc.wall_velocity, wc.normal);
-            impacts_[chunk].push_back(
-                {p_.material[i], wall_material_[w], static_cast<int>(w), 0.5 * mi * vn * vn});
-          }
-          if (wc.overlap > max_ov * ri && faults_[chunk].what.empty()) {
-            faults_[chunk].what = overlap_fault(i, "wall " + std::to_string(w), wc.overlap, ri);
-          }
-          ContactKinematics k;
-          k.n = wc.normal;
-          k.overlap = wc.overlap;
-          const double ci = ri - wc.overlap;
-          k.v_rel = vi - wc.wall_velocity;
-          k.arm_omega = wi * ci;
-          k.omega_rel = wi;
-          k.r_eff = ri;
-          k.m_eff = mi;
-          k.i_roll = p_.inertia[i] + mi * ri * ri;
-          const ContactForces c = evaluate_contact<kRolling>(row[wall_material_[w]], k, dt,
-                                                             e.history.shear, e.history.roll);
-          f += c.force;
-          t += c.rolling - cross(k.n, c.tangential) * ci;
-          e.force = c.force;
-          e.torque = cross(wc.point, -c.force) - c.rolling;
-          e.power = dot(c.force, wc.wall_velocity);
-          out.push_back(e);
-          ++count;
-        }
+      if (wall_reach[i] != 0 || many_walls) {
+        wall_forces<kRolling>(chunk, i, dt, f, t);
+      } else {
+        wall_count[i] = 0;
       }
-      wall_count_[i] = count;
+      const double ri = radius[i], mi = mass[i], ii = inertia[i];
       f += g * mi;
-      p_.fx[i] = f.x, p_.fy[i] = f.y, p_.fz[i] = f.z;
-      p_.tx[i] = t.x, p_.ty[i] = t.y, p_.tz[i] = t.z;
+      fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+      tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
+      // The state is updated in registers and stored once.
+      const double a = kick / mi, b = kick / ii;
+      const Vec3 xi{x[i], y[i], z[i]};
+      Vec3 v{vx[i], vy[i], vz[i]}, w{wx[i], wy[i], wz[i]};
       if (kick > 0.0) {
-        const double a = kick / mi, b = kick / p_.inertia[i];
-        p_.vx[i] += a * f.x, p_.vy[i] += a * f.y, p_.vz[i] += a * f.z;
-        p_.wx[i] += b * t.x, p_.wy[i] += b * t.y, p_.wz[i] += b * t.z;
+        v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
+        w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
       }
-      if (!(finite(xi) && finite(p_.velocity(i)) && finite(p_.angular_velocity(i))) &&
-          faults_[chunk].what.empty()) {
-        faults_[chunk].what = "DEM unstable: " + where_when(i) +
-                              " has a non-finite state (velocity " + fmt(p_.velocity(i)) +
-                              " m/s, angular velocity " + fmt(p_.angular_velocity(i)) + " rad/s)";
-      }
+      if (!(finite(xi) && finite(v) && finite(w))) non_finite_fault(chunk, i, v, w);
       if (drift) {
-        const double a = kick / mi, b = kick / p_.inertia[i];
-        p_.vx[i] += a * f.x, p_.vy[i] += a * f.y, p_.vz[i] += a * f.z;
-        p_.wx[i] += b * t.x, p_.wy[i] += b * t.y, p_.wz[i] += b * t.z;
-        p_.x[i] += dt_ * p_.vx[i], p_.y[i] += dt_ * p_.vy[i], p_.z[i] += dt_ * p_.vz[i];
-        pack(i);
-        const double dx = p_.x[i] - x0[i], dy = p_.y[i] - y0[i], dz = p_.z[i] - z0[i];
+        v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
+        w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
+        const Vec3 xn{xi.x + step * v.x, xi.y + step * v.y, xi.z + step * v.z};
+        x[i] = xn.x, y[i] = xn.y, z[i] = xn.z;
+        kpos[i] = {xn.x, xn.y, xn.z, ri};
+        kdyn[i] = {v.x, v.y, v.z, mi, w.x, w.y, w.z, ii};
+        const double dx = xn.x - x0[i], dy = xn.y - y0[i], dz = xn.z - z0[i];
         moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
+      }
+      if (kick > 0.0 || drift) {
+        vx[i] = v.x, vy[i] = v.y, vz[i] = v.z;
+        wx[i] = w.x, wy[i] = w.y, wz[i] = w.z;
       }
     }
     chunk_moved2_[chunk] = moved2;
   });
+}
+
+void Simulation::non_finite_fault(std::size_t chunk, std::size_t i, const Vec3& v, const Vec3& w) {
+  if (!faults_[chunk].what.empty()) return;
+  faults_[chunk].what = "DEM unstable: " + where_when(i) + " has a non-finite state (velocity " +
+                        fmt(v) + " m/s, angular velocity " + fmt(w) + " rad/s)";
 }
 
 void Simulation::finish_wall_entries() {
@@ -597,7 +652,8 @@ double Simulation::potential_energy() const {
 std::size_t Simulation::memory_bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t b = p_.bytes() + nl_.bytes() + cap(kpos_) + cap(kdyn_) + cap(index_of_id_) +
-                  cap(order_) + cap(wall_offsets_) + cap(wall_entries_) + cap(wall_count_);
+                  cap(order_) + cap(wall_offsets_) + cap(wall_entries_) + cap(wall_count_) +
+                  cap(wall_reach_);
   for (const auto& c : wall_chunk_out_)
     b += cap(c);
   return b;

@@ -293,6 +293,7 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
   }
   for (std::size_t w = 0; w < walls_.size(); ++w)
     walls_[w]->restore_state(f.get("sim.wall." + std::to_string(w)));
+  update_wall_reach();
   pack_all();  // the force pass sizes its per-thread scratch itself
   initialized_ = true;
 }

@@ -1,5 +1,6 @@
 #include "sagmill/dem/walls.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sagmill/io/error.hpp"
@@ -21,6 +22,15 @@ void PlaneWall::find_contacts(std::size_t, const Vec3& centre, double radius,
   const double overlap = radius - d;
   if (overlap <= 0.0) return;
   out.push_back({centre - normal_ * d, normal_, overlap, velocity_, 0});
+}
+
+// A centre more than r + skin from a wall cannot reach it while it moves at most skin/2:
+// the margin is twice what is needed, so rounding never decides.
+void PlaneWall::mark_reachable(std::size_t n, const double* x, const double* y, const double* z,
+                               const double* radius, double skin, std::uint8_t* reach) const {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (dot(Vec3{x[i], y[i], z[i]} - point_, normal_) < radius[i] + skin) reach[i] = 1;
+  }
 }
 
 BoxWall::BoxWall(const Vec3& lo, const Vec3& hi, int material)
@@ -49,6 +59,16 @@ void BoxWall::find_contacts(std::size_t, const Vec3& c, double r,
   }
 }
 
+void BoxWall::mark_reachable(std::size_t n, const double* x, const double* y, const double* z,
+                             const double* radius, double skin, std::uint8_t* reach) const {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = radius[i] + skin;
+    const double nearest = std::min(
+        {x[i] - lo_.x, hi_.x - x[i], y[i] - lo_.y, hi_.y - y[i], z[i] - lo_.z, hi_.z - z[i]});
+    if (nearest < m) reach[i] = 1;
+  }
+}
+
 CylinderWall::CylinderWall(double radius, int material, double z_min, double z_max)
     : radius_(radius), material_(material), z_min_(z_min), z_max_(z_max) {
   if (!(radius > 0.0) || !std::isfinite(radius)) {
@@ -74,6 +94,17 @@ void CylinderWall::find_contacts(std::size_t, const Vec3& c, double r,
   const Vec3 radial{c.x / rho, c.y / rho, 0.0};
   const Vec3 point{radial.x * radius_, radial.y * radius_, c.z};
   out.push_back({point, -radial, overlap, Vec3{-omega_ * point.y, omega_ * point.x, 0.0}, 0});
+}
+
+// The shell is symmetric about its axis, so turning it never brings it nearer a sphere.
+void CylinderWall::mark_reachable(std::size_t n, const double* x, const double* y, const double* z,
+                                  const double* radius, double skin, std::uint8_t* reach) const {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (z[i] < z_min_ - skin || z[i] > z_max_ + skin) continue;
+    const double inner = radius_ - radius[i] - skin;
+    if (inner > 0.0 && x[i] * x[i] + y[i] * y[i] <= inner * inner) continue;
+    reach[i] = 1;
+  }
 }
 
 }  // namespace sagmill::dem

@@ -81,6 +81,12 @@ class NeighborList {
   std::vector<double> x0_, y0_, z0_;  // positions at the last build
   // Cell grid scratch, kept to avoid reallocating at every build.
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_;
+  struct CellItem {
+    double x, y, z, r;
+    std::uint64_t id;
+    std::uint32_t j;
+  };
+  std::vector<CellItem> cell_data_;  // cell_items_' particles, packed in cell order
   struct ChunkOut {
     std::vector<std::uint32_t> nbr;
     std::vector<Spring> shear;

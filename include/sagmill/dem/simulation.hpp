@@ -193,11 +193,15 @@ class Simulation {
 
   void check_wall_materials() const;  // simulation_checkpoint.cpp
   void rebuild(bool reorder);
+  void update_wall_reach();
   void compute_forces(double dt_history, double kick, bool drift);
   template <RollingKind kRolling>
   void pair_forces(double dt_history);
   template <RollingKind kRolling>
   void gather_forces(double dt_history, double kick, bool drift);
+  template <RollingKind kRolling>
+  void wall_forces(std::size_t chunk, std::size_t i, double dt_history, Vec3& f, Vec3& t);
+  void non_finite_fault(std::size_t chunk, std::size_t i, const Vec3& v, const Vec3& w);
   void finish_wall_entries();
   void check_faults();
   std::string where_when(std::size_t i) const;
@@ -220,6 +224,11 @@ class Simulation {
   std::vector<std::uint32_t> wall_offsets_;
   std::vector<WallEntry> wall_entries_;
   std::vector<std::uint32_t> wall_count_;
+  // Per particle: bit w set when wall w (w < 64) may touch it before the next rebuild
+  // (Wall::mark_reachable at the reference positions); walls from the 65th on are always
+  // asked.
+  std::vector<std::uint64_t> wall_reach_;
+  std::vector<std::uint8_t> reach_scratch_;
   std::vector<std::vector<WallEntry>> wall_chunk_out_;
   std::vector<std::uint32_t> chunk_base_;  // first wall entry of each chunk
   std::vector<WallLoad> chunk_loads_;      // per chunk and wall: partial loads

@@ -31,6 +31,22 @@ class Wall {
   /// cache, per sphere, the features within `skin` so that find_contacts is cheap.
   virtual void rebuild(std::size_t /*n*/, const double* /*x*/, const double* /*y*/,
                        const double* /*z*/, const double* /*radius*/, double /*skin*/) {}
+  /// True when the wall's own motion since the last rebuild() may have carried a sphere
+  /// outside what rebuild() cached or mark_reachable() promised; the engine then rebuilds
+  /// before the next force pass. Checked once per step, after set_time.
+  virtual bool needs_rebuild() const { return false; }
+  /// Called right after rebuild() with the same centres: sets reach[i] = 1 for every
+  /// sphere that may touch this wall before the next rebuild, given that no centre moves
+  /// more than skin/2 from where it is now and that needs_rebuild() covers the wall's own
+  /// motion; leaves the other entries alone. The engine calls find_contacts only for the
+  /// spheres marked, which spares most of a charge's interior a call per wall and step.
+  /// The default marks every sphere (always correct).
+  virtual void mark_reachable(std::size_t n, const double* /*x*/, const double* /*y*/,
+                              const double* /*z*/, const double* /*radius*/, double /*skin*/,
+                              std::uint8_t* reach) const {
+    for (std::size_t i = 0; i < n; ++i)
+      reach[i] = 1;
+  }
   /// Appends the contacts of sphere i (centre, radius) to `out`, each physical contact
   /// exactly once. Must be safe to call concurrently for distinct i.
   virtual void find_contacts(std::size_t i, const Vec3& centre, double radius,

@@ -19,6 +19,8 @@ class PlaneWall : public Wall {
   int material() const override { return material_; }
   void find_contacts(std::size_t i, const Vec3& centre, double radius,
                      std::vector<WallContact>& out) const override;
+  void mark_reachable(std::size_t n, const double* x, const double* y, const double* z,
+                      const double* radius, double skin, std::uint8_t* reach) const override;
 
  private:
   Vec3 point_, normal_, velocity_;
@@ -32,6 +34,8 @@ class BoxWall : public Wall {
   int material() const override { return material_; }
   void find_contacts(std::size_t i, const Vec3& centre, double radius,
                      std::vector<WallContact>& out) const override;
+  void mark_reachable(std::size_t n, const double* x, const double* y, const double* z,
+                      const double* radius, double skin, std::uint8_t* reach) const override;
 
  private:
   Vec3 lo_, hi_;
@@ -48,6 +52,8 @@ class CylinderWall : public Wall {
   void set_time(double t) override;
   void find_contacts(std::size_t i, const Vec3& centre, double radius,
                      std::vector<WallContact>& out) const override;
+  void mark_reachable(std::size_t n, const double* x, const double* y, const double* z,
+                      const double* radius, double skin, std::uint8_t* reach) const override;
 
   std::string save_state() const override;
   void restore_state(const std::string& bytes) override;
