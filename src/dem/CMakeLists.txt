@@ -6,6 +6,11 @@ if(SAGMILL_DEM_SOURCES)
     SOURCES ${SAGMILL_DEM_SOURCES}
     PUBLIC_DEPS sagmill::analytic sagmill::io OpenMP::OpenMP_CXX
     PRIVATE_DEPS BulletDouble::BulletCollision assimp::assimp tomlplusplus::tomlplusplus)
+  # The engine never reads errno and traps no floating-point exception: without these
+  # every sqrt carries a compare and a branch to the libm call that would set errno.
+  # Neither flag changes a single result (no reassociation, no contraction).
+  target_compile_options(sagmill_dem PRIVATE -fno-math-errno -fno-trapping-math
+                                             -ffp-contract=off)
 else()
   # Header-only until the engine's sources land.
   add_library(sagmill_dem INTERFACE)

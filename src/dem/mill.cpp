@@ -64,7 +64,15 @@ class EndPlate : public Wall {
     w.point = {c.x, c.y, z0_};
     w.overlap = r - s;
     w.wall_velocity = {-*omega_ * c.y, *omega_ * c.x, 0.0};
+    w.wall_angular_velocity = {0.0, 0.0, *omega_};
     out.push_back(w);
+  }
+  void mark_reachable(std::size_t n, const double* x, const double* y, const double* z,
+                      const double* radius, double skin, std::uint8_t* reach) const override {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double m = radius[i] + skin;
+      if (std::abs(z[i] - z0_) < m && std::hypot(x[i], y[i]) < radius_ + m) reach[i] = 1;
+    }
   }
 
  private:

@@ -464,7 +464,7 @@ template <RollingKind kRolling>
     const double ci = ri - wc.overlap;
     k.v_rel = vi - wc.wall_velocity;
     k.arm_omega = wi * ci;
-    k.omega_rel = wi;
+    k.omega_rel = wi - wc.wall_angular_velocity;
     k.r_eff = ri;
     k.m_eff = mi;
     k.i_roll = p_.inertia[i] + mi * ri * ri;

@@ -21,7 +21,7 @@ void PlaneWall::find_contacts(std::size_t, const Vec3& centre, double radius,
   const double d = dot(centre - point_, normal_);
   const double overlap = radius - d;
   if (overlap <= 0.0) return;
-  out.push_back({centre - normal_ * d, normal_, overlap, velocity_, 0});
+  out.push_back({centre - normal_ * d, normal_, overlap, velocity_, Vec3{}, 0});
 }
 
 // A centre more than r + skin from a wall cannot reach it while it moves at most skin/2:
@@ -53,8 +53,8 @@ void BoxWall::find_contacts(std::size_t, const Vec3& c, double r,
       double n[3] = {0.0, 0.0, 0.0};
       n[axis] = side == 0 ? 1.0 : -1.0;
       const Vec3 normal{n[0], n[1], n[2]};
-      out.push_back(
-          {c - normal * d, normal, overlap, Vec3{}, static_cast<std::uint64_t>(2 * axis + side)});
+      out.push_back({c - normal * d, normal, overlap, Vec3{}, Vec3{},
+                     static_cast<std::uint64_t>(2 * axis + side)});
     }
   }
 }
@@ -93,7 +93,8 @@ void CylinderWall::find_contacts(std::size_t, const Vec3& c, double r,
   if (overlap <= 0.0) return;
   const Vec3 radial{c.x / rho, c.y / rho, 0.0};
   const Vec3 point{radial.x * radius_, radial.y * radius_, c.z};
-  out.push_back({point, -radial, overlap, Vec3{-omega_ * point.y, omega_ * point.x, 0.0}, 0});
+  out.push_back({point, -radial, overlap, Vec3{-omega_ * point.y, omega_ * point.x, 0.0},
+                 Vec3{0.0, 0.0, omega_}, 0});
 }
 
 // The shell is symmetric about its axis, so turning it never brings it nearer a sphere.

@@ -310,6 +310,36 @@ TEST(Walls, RotatingDrumDrawsPower) {
   EXPECT_GT(sim.wall_load(0).contacts, 0u);
 }
 
+// Rolling resistance resists the sphere's spin relative to the wall: a sphere turning
+// rigidly with the drum (no slip, same angular velocity) feels none, however fast the drum
+// turns; spinning at rest inside a still drum it feels mu_r R F_n against its spin.
+TEST(Walls, RollingResistanceActsOnSpinRelativeToTurningWall) {
+  const double omega = 2.0, radius = 0.05, shell = 0.5, overlap = 1e-3;
+  const double rho = shell - radius + overlap;  // centre's distance from the axis
+  const double arm = radius - overlap;          // centre to contact point
+  // Sphere at the bottom of the shell with the given spin about the axis and a velocity
+  // chosen so that its contact point moves with the wall (no slip, no tangential force).
+  auto torque_on_sphere = [&](double wall_omega, double sphere_omega, double* normal_force) {
+    Simulation sim(no_gravity("cdt"), table1(pair(0.5, 0.5, 0.05)));
+    auto drum = std::make_unique<CylinderWall>(shell, kLiner);
+    drum->set_angular_velocity(wall_omega);
+    sim.add_wall(std::move(drum));
+    const double vx = wall_omega * shell - sphere_omega * arm;
+    sim.add_particle({{0.0, -rho, 0.0}, {vx, 0.0, 0.0}, {0.0, 0.0, sphere_omega}, radius, kOre});
+    sim.initialize();
+    *normal_force = std::abs(sim.particles().fy[0]);
+    return sim.particles().tz[0];
+  };
+  double fn = 0.0;
+  const double co_rotating = torque_on_sphere(omega, omega, &fn);
+  ASSERT_GT(fn, 0.0);
+  const double resisted = 0.05 * radius * fn;  // mu_r R* F_n, R* = R for a wall
+  EXPECT_LT(std::abs(co_rotating), 1e-12 * resisted);
+  // Rolling without slip inside a still drum: the full resistance against the spin.
+  const double rolling = torque_on_sphere(0.0, omega, &fn);
+  EXPECT_NEAR(rolling, -0.05 * radius * fn, 1e-9 * resisted);
+}
+
 // Same input, 1 and 2 threads: every byte of the state equal.
 TEST(Determinism, BitIdenticalForOneAndTwoThreads) {
   auto run = [](int threads, const std::string& rolling) {

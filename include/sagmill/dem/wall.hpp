@@ -12,12 +12,14 @@ namespace sagmill::dem {
 
 /// One contact between a sphere and a wall, in the world frame.
 struct WallContact {
-  Vec3 point;                 ///< contact point on the wall surface
-  Vec3 normal;                ///< unit normal from the wall toward the sphere centre
-  double overlap = 0.0;       ///< penetration depth (m), > 0
-  Vec3 wall_velocity;         ///< velocity of the wall surface at `point`
-  std::uint64_t feature = 0;  ///< stable id of the feature touched (face, edge, vertex),
-                              ///< the key of the contact's tangential history
+  Vec3 point;                  ///< contact point on the wall surface
+  Vec3 normal;                 ///< unit normal from the wall toward the sphere centre
+  double overlap = 0.0;        ///< penetration depth (m), > 0
+  Vec3 wall_velocity;          ///< velocity of the wall surface at `point`
+  Vec3 wall_angular_velocity;  ///< the wall's angular velocity (rolling resistance acts
+                               ///< on the sphere's spin relative to it)
+  std::uint64_t feature = 0;   ///< stable id of the feature touched (face, edge, vertex),
+                               ///< the key of the contact's tangential history
 };
 
 class Wall {
