@@ -600,7 +600,21 @@ class Run {
           {"inner_radius_m", mill_->inner_radius_m()},
           {"length_m", mill_->length_m()},
           {"volume_m3", mill_->volume_m3()},
-          {"critical_speed_rad_s", critical}}},
+          {"critical_speed_rad_s", critical},
+          {"slice",
+           {{"enabled", fr.slice},
+            {"periodic", fr.periodic},
+            {"length_m", fr.length_m},
+            {"full_drum_length_m", fr.full_drum_length_m},
+            {"full_drum_factor", fr.full_drum_factor},
+            {"note", !fr.slice ? "the whole drum is simulated"
+                     : fr.periodic
+                         ? "axially periodic slice [0, length_m) of the drum's middle, no end "
+                           "walls; fill, probes and time series are of the slice; "
+                           "full_drum_equivalent = slice figures x full_drum_factor"
+                         : "closed short drum of length_m with end walls (their friction "
+                           "lifts the charge: not the drum's middle); figures are of the "
+                           "slice; full_drum_equivalent = slice figures x full_drum_factor"}}}}},
         {"speed",
          {{"schedule_time_s", s_.mill.speed.times()},
           {"schedule_omega_rad_s", s_.mill.speed.omegas()},
@@ -611,6 +625,8 @@ class Run {
           {"ore_count", fr.ore_count},
           {"ball_count", fr.ball_count},
           {"inserted", fr.inserted},
+          {"full_drum_ore_count", fr.full_ore_count},
+          {"full_drum_ball_count", fr.full_ball_count},
           {"solid_fraction", fr.solid_fraction},
           {"bulk_fraction", fr.bulk_fraction},
           {"charge_mass_kg", fr.charge_mass_kg},
@@ -664,6 +680,28 @@ class Run {
           {"sessions", state_.sessions},
           {"threads", threads}}},
     };
+    if (fr.slice) {
+      // Extensive figures scaled to the full drum (length ratio): estimates, not measured.
+      const double k = fr.full_drum_factor;
+      const auto& pr = j["probes"];
+      auto scaled = [k](const nlohmann::json& v) {
+        nlohmann::json o = v;
+        o["mean"] = k * v["mean"].get<double>();
+        o["standard_error"] = k * v["standard_error"].get<double>();
+        return o;
+      };
+      j["full_drum_equivalent"] = {
+          {"factor", k},
+          {"note",
+           "slice figures x (full drum length / slice length): the power, torque, mass and "
+           "NZ of the full drum if every slice of it behaved like this one (no end-wall "
+           "effects)"},
+          {"power_kw", scaled(pr["power_kw"])},
+          {"torque_kn_m", scaled(pr["torque_kn_m"])},
+          {"nz_all", scaled(pr["dropping_zone"]["nz_all"])},
+          {"nz_free_flight", scaled(pr["dropping_zone"]["nz_free_flight"])},
+          {"charge_mass_kg", k * fr.charge_mass_kg}};
+    }
     if (s_.run.vtk) write_vtk(state_.vtk_frames++);  // the final frame
     nlohmann::json outputs = {{"summary", "summary.json"},
                               {"timeseries", "timeseries.csv"},
@@ -714,8 +752,18 @@ class Run {
     std::printf("NZ all %s, free flight %s\n",
                 ms(p["dropping_zone"]["nz_all"], "%.2f ± %.2f").c_str(),
                 ms(p["dropping_zone"]["nz_free_flight"], "%.2f ± %.2f").c_str());
-    std::printf("power %s kW, torque %s kN m\n", ms(p["power_kw"], "%.3f ± %.3f").c_str(),
+    std::printf("power %s kW, torque %s kN m", ms(p["power_kw"], "%.3f ± %.3f").c_str(),
                 ms(p["torque_kn_m"], "%.3f ± %.3f").c_str());
+    if (j.contains("full_drum_equivalent")) {
+      const auto& f = j["full_drum_equivalent"];
+      std::printf(" (of the %s slice of %.3g m; full-drum equivalent x %.4g: %s kW, %s kN m)\n",
+                  j["drum"]["slice"]["periodic"].get<bool>() ? "periodic" : "closed",
+                  j["drum"]["slice"]["length_m"].get<double>(), f["factor"].get<double>(),
+                  ms(f["power_kw"], "%.3f ± %.3f").c_str(),
+                  ms(f["torque_kn_m"], "%.3f ± %.3f").c_str());
+    } else {
+      std::printf("\n");
+    }
     std::printf("shoulder %.1f deg, toe %.1f deg (mean profile), centre of mass %s deg\n",
                 p["shoulder_deg"].get<double>(), p["toe_deg"].get<double>(),
                 ms(p["com_angle_deg"], "%.1f ± %.1f").c_str());

@@ -92,29 +92,28 @@ MillSpec read_mill_spec(const io::ConfigSection& root, const std::filesystem::pa
   s.slice = slice.get_bool("enabled", s.slice);
   s.slice_length_m = slice.get_double("length_m", s.slice_length_m, {0.0, 100.0, true, false});
   s.periodic = slice.get_bool("periodic", s.periodic);
-  if (s.periodic) {
+  if (s.periodic && !s.slice) {
     throw InputError(slice.where("periodic") +
-                     ": axially periodic slices need a periodic z boundary in the engine, "
-                     "which is not available yet; use periodic = false (a short closed slice)");
+                     ": periodic = true is a property of a slice; set [slice] enabled = true "
+                     "(and length_m) as well");
   }
 
   const bool imported = drum.section("mesh").has("file");
-  s.drum = DrumParameters::from_config(drum);
-  if (s.slice) {
-    if (imported) {
-      throw InputError(slice.where("enabled") + ": a slice needs the generated drum, not " +
-                       drum.where("mesh.file"));
-    }
-    s.drum.length_m = s.slice_length_m;
-    s.drum.validate(slice.where("length_m"));
+  s.drum = DrumParameters::from_config(drum);  // the full drum, also for a slice
+  if (s.slice && imported) {
+    throw InputError(slice.where("enabled") + ": a slice needs the generated drum, not " +
+                     drum.where("mesh.file"));
+  }
+  if (s.slice && !(s.slice_length_m <= s.drum.length_m)) {
+    throw InputError(slice.where("length_m") + " = " + std::to_string(s.slice_length_m) +
+                     " m: a slice must not be longer than the drum (" + drum.where("length_m") +
+                     " = " + std::to_string(s.drum.length_m) + " m)");
   }
   if (s.wall_type == "mesh") {
     if (imported) {
       s.mesh = load_drum_mesh(drum, base_dir);
       s.mesh_imported = true;
-    } else {
-      s.mesh = generate_drum_mesh(s.drum);
-    }
+    }  // else generated below, once the charge and skin (a periodic overhang) are known
   } else if (imported) {
     throw InputError(drum.where("wall") + ": the analytic cylinder takes no mesh file");
   }
@@ -168,6 +167,8 @@ MillSpec read_mill_spec(const io::ConfigSection& root, const std::filesystem::pa
       sim.get_double("stale_rebuild_fraction", s.stale_rebuild_fraction, {0.0, 1.0});
   s.rotation_allowance_skins =
       sim.get_double("rotation_allowance_skins", s.rotation_allowance_skins, {0.0, 100.0});
+  if (s.slice) simulated_drum(s).validate(slice.where("length_m"));
+  if (s.wall_type == "mesh" && !imported) s.mesh = generate_drum_mesh(simulated_drum(s));
   // Names must exist.
   (void)s.materials.id(s.ore_material);
   (void)s.materials.id(s.ball_material);
@@ -175,8 +176,65 @@ MillSpec read_mill_spec(const io::ConfigSection& root, const std::filesystem::pa
   return s;
 }
 
+namespace {
+
+double largest_diameter(const ChargeSpec& q) {
+  return std::max(q.ore_count > 0 ? q.ore_diameter_m : 0.0,
+                  q.ball_count > 0 ? q.ball_diameter_m : 0.0);
+}
+
+std::size_t slice_count(std::size_t full, double fraction) {
+  if (full == 0) return 0;
+  const auto n = static_cast<std::size_t>(std::llround(static_cast<double>(full) * fraction));
+  return std::max<std::size_t>(1, n);
+}
+
+}  // namespace
+
+ChargeSpec simulated_charge(const MillSpec& spec) {
+  ChargeSpec q = spec.charge;
+  if (!spec.slice) return q;
+  const double fraction = spec.slice_length_m / spec.drum.length_m;
+  q.ore_count = slice_count(q.ore_count, fraction);
+  q.ball_count = slice_count(q.ball_count, fraction);
+  return q;
+}
+
+DrumParameters simulated_drum(const MillSpec& spec) {
+  DrumParameters d = spec.drum;
+  if (!spec.slice) return d;
+  d.length_m = spec.slice_length_m;
+  double span = d.length_m;
+  if (spec.periodic) {
+    d.end_walls = false;
+    // The engine's skin, as Simulation::initialize will pick it.
+    const double dmax = largest_diameter(simulated_charge(spec));
+    const double skin =
+        spec.simulation.skin > 0.0 ? spec.simulation.skin : spec.simulation.skin_fraction * dmax;
+    d.axial_overhang_m = std::max(spec.drum.axial_overhang_m, 0.5 * dmax + skin);
+    span += 2.0 * d.axial_overhang_m;
+  }
+  // The full drum's axial segment length (the BVH and the wall cache see the same triangles).
+  const double segments = spec.drum.axial_segments * span / spec.drum.length_m;
+  d.axial_segments = std::max(1, static_cast<int>(std::ceil(segments - 1e-9)));
+  return d;
+}
+
 Mill::Mill(const MillSpec& spec) : spec_(spec) {
-  const ChargeSpec& q = spec_.charge;
+  if (spec_.periodic && !spec_.slice) {
+    throw InputError("mill: periodic = true needs a slice (slice = true, slice_length_m)");
+  }
+  if (spec_.slice && spec_.mesh_imported) {
+    throw InputError("mill: a slice needs the generated drum, not an imported mesh");
+  }
+  if (spec_.slice && !(spec_.slice_length_m > 0.0 && spec_.slice_length_m <= spec_.drum.length_m)) {
+    throw InputError("mill: slice_length_m must lie in (0, drum length " +
+                     std::to_string(spec_.drum.length_m) + " m], got " +
+                     std::to_string(spec_.slice_length_m));
+  }
+  drum_ = simulated_drum(spec_);
+  charge_ = simulated_charge(spec_);
+  const ChargeSpec& q = charge_;
   if (q.ore_count + q.ball_count == 0) throw InputError("mill: the charge is empty");
   if (q.ore_count > 0 && !(q.ore_diameter_m > 0.0 && std::isfinite(q.ore_diameter_m))) {
     throw InputError("mill: ore diameter must be positive and finite");
@@ -192,17 +250,30 @@ Mill::Mill(const MillSpec& spec) : spec_(spec) {
     throw InputError("mill: wall type must be \"mesh\" or \"cylinder\", got \"" + spec_.wall_type +
                      "\"");
   }
-  if (spec_.periodic) throw InputError("mill: periodic slices are not available yet");
-  if (spec_.slice && !spec_.mesh_imported) spec_.drum.length_m = spec_.slice_length_m;
-  spec_.drum.validate("mill drum");
+  drum_.validate("mill drum");
+  if (periodic()) {
+    // The engine needs 3 grid cells of (largest diameter + skin) over the period.
+    const double dmax = largest_diameter(q);
+    const double skin =
+        spec_.simulation.skin > 0.0 ? spec_.simulation.skin : spec_.simulation.skin_fraction * dmax;
+    if (!(drum_.length_m >= 3.0 * (dmax + skin))) {
+      std::ostringstream m;
+      m << "mill: a periodic slice of length_m = " << drum_.length_m
+        << " m is shorter than 3 neighbour-grid cells of largest diameter + skin = " << dmax
+        << " + " << skin << " m; use length_m >= " << 3.0 * (dmax + skin) << " m";
+      throw InputError(m.str());
+    }
+  }
 
-  sim_ = std::make_unique<Simulation>(spec_.simulation, spec_.materials);
+  SimulationSettings settings = spec_.simulation;
+  if (periodic()) settings.periodic_z = {true, 0.0, drum_.length_m};
+  sim_ = std::make_unique<Simulation>(settings, spec_.materials);
   ore_ = sim_->materials().id(spec_.ore_material);
   ball_ = sim_->materials().id(spec_.ball_material);
   liner_ = sim_->materials().id(spec_.liner_material);
 
   if (spec_.wall_type == "mesh") {
-    TriangleMesh mesh = spec_.mesh.empty() ? generate_drum_mesh(spec_.drum) : spec_.mesh;
+    TriangleMesh mesh = spec_.mesh.empty() ? generate_drum_mesh(drum_) : spec_.mesh;
     if (spec_.mesh_imported) {
       double rmax = 0.0;
       for (const Vec3& v : mesh.vertices())
@@ -217,15 +288,13 @@ Mill::Mill(const MillSpec& spec) : spec_(spec) {
       length_ = mesh.bounds().extent().z;
       volume_ = mesh.is_closed() ? std::abs(mesh.signed_volume()) : kPi * rmax * rmax * length_;
     } else {
-      radius_ = 0.5 * spec_.drum.diameter_m;
-      inner_radius_ =
-          spec_.drum.lifters.count > 0 ? radius_ - spec_.drum.lifters.height_m : radius_;
-      length_ = spec_.drum.length_m;
-      volume_ = drum_volume(spec_.drum);
+      radius_ = 0.5 * drum_.diameter_m;
+      inner_radius_ = drum_.lifters.count > 0 ? radius_ - drum_.lifters.height_m : radius_;
+      length_ = drum_.length_m;
+      volume_ = drum_volume(drum_);  // of [0, L]: a periodic slice's overhang is not in it
     }
     // The engine's skin, as Simulation::initialize will pick it.
-    const double dmax = std::max(q.ore_count > 0 ? q.ore_diameter_m : 0.0,
-                                 q.ball_count > 0 ? q.ball_diameter_m : 0.0);
+    const double dmax = largest_diameter(q);
     const double skin =
         spec_.simulation.skin > 0.0 ? spec_.simulation.skin : spec_.simulation.skin_fraction * dmax;
     MeshDrumWallOptions options;
@@ -234,13 +303,13 @@ Mill::Mill(const MillSpec& spec) : spec_(spec) {
     mesh_wall_ = wall.get();
     wall_index_ = sim_->add_wall(std::move(wall));
   } else {
-    radius_ = inner_radius_ = 0.5 * spec_.drum.diameter_m;
-    length_ = spec_.drum.length_m;
+    radius_ = inner_radius_ = 0.5 * drum_.diameter_m;
+    length_ = drum_.length_m;
     volume_ = kPi * radius_ * radius_ * length_;
     auto wall = std::make_unique<CylinderWall>(radius_, liner_);
     cylinder_wall_ = wall.get();
     wall_index_ = sim_->add_wall(std::move(wall));
-    if (spec_.drum.end_walls) {
+    if (drum_.end_walls) {  // (never for a periodic slice)
       sim_->add_wall(std::make_unique<EndPlate>(0.0, 1.0, radius_, liner_, &plate_omega_));
       sim_->add_wall(std::make_unique<EndPlate>(length_, -1.0, radius_, liner_, &plate_omega_));
     }
@@ -263,6 +332,13 @@ Mill::Mill(const MillSpec& spec) : spec_(spec) {
   report_.solid_fraction = solid / volume_;
   report_.bulk_fraction = solid / kNominalPacking / volume_;
   report_.charge_mass_kg = mass;
+  report_.slice = spec_.slice;
+  report_.periodic = periodic();
+  report_.length_m = length_;
+  report_.full_drum_length_m = spec_.slice ? spec_.drum.length_m : length_;
+  report_.full_ore_count = spec_.charge.ore_count;
+  report_.full_ball_count = spec_.charge.ball_count;
+  report_.full_drum_factor = spec_.slice ? spec_.drum.length_m / length_ : 1.0;
   if (report_.bulk_fraction > 1.0) {
     refuse("its bulk volume exceeds the drum volume");
   }
@@ -271,16 +347,16 @@ Mill::Mill(const MillSpec& spec) : spec_(spec) {
 Mill::~Mill() = default;
 
 std::vector<double> Mill::charge_diameters() const {
-  std::vector<double> d(spec_.charge.ore_count, spec_.charge.ore_diameter_m);
-  d.insert(d.end(), spec_.charge.ball_count, spec_.charge.ball_diameter_m);
+  std::vector<double> d(charge_.ore_count, charge_.ore_diameter_m);
+  d.insert(d.end(), charge_.ball_count, charge_.ball_diameter_m);
   return d;
 }
 
 void Mill::refuse(const std::string& why) const {
   std::ostringstream s;
-  s << "mill: the charge of " << spec_.charge.ore_count << " ore × "
-    << 1e3 * spec_.charge.ore_diameter_m << " mm and " << spec_.charge.ball_count << " balls × "
-    << 1e3 * spec_.charge.ball_diameter_m << " mm cannot fit: " << why << " (solid fill "
+  s << "mill: the charge of " << charge_.ore_count << " ore × " << 1e3 * charge_.ore_diameter_m
+    << " mm and " << charge_.ball_count << " balls × " << 1e3 * charge_.ball_diameter_m << " mm"
+    << (spec_.slice ? " (the slice's share)" : "") << " cannot fit: " << why << " (solid fill "
     << pct(report_.solid_fraction) << ", bulk fill " << pct(report_.bulk_fraction) << " of "
     << volume_ << " m³)";
   throw InputError(s.str());
@@ -316,7 +392,7 @@ void Mill::fill() {
   if (filled_) throw InputError("mill: fill() was already called");
   const double t_start = sim_->time();
   const std::uint64_t s0 = sim_->step_count();
-  if (spec_.charge.fill_method == "packing") {
+  if (charge_.fill_method == "packing") {
     fill_packing();
   } else {
     fill_factory();
@@ -333,7 +409,7 @@ void Mill::fill() {
 }
 
 void Mill::fill_packing() {
-  const ChargeSpec& q = spec_.charge;
+  const ChargeSpec& q = charge_;
   std::vector<double> d = charge_diameters();
   const double dmax = *std::max_element(d.begin(), d.end());
   const double gap = q.packing_gap_fraction * dmax;
@@ -343,19 +419,26 @@ void Mill::fill_packing() {
   const double margin = 0.5 * gap;
   const double rho_max = inner_radius_ - 0.5 * dmax - margin - jitter;
   const double z_lo = 0.5 * dmax + margin + jitter, z_hi = length_ - 0.5 * dmax - margin - jitter;
-  if (!(rho_max > 0.0) || !(z_hi >= z_lo)) refuse("the drum is smaller than one sphere");
+  if (!(rho_max > 0.0) || !(z_hi >= z_lo || (periodic() && length_ >= a))) {
+    refuse("the drum is smaller than one sphere");
+  }
   struct Site {
     double x, y, z;
   };
   std::vector<Site> sites;
   const int nr = static_cast<int>(std::floor(rho_max / a));
-  const int nz = static_cast<int>(std::floor((z_hi - z_lo) / a)) + 1;
+  // A periodic slice: nz layers of spacing ℓ/nz >= a centred in [0, ℓ), so that the sites
+  // are a clear gap apart across the boundary as well and (with the jitter < a/2) in [0, ℓ).
+  const int nz = periodic() ? static_cast<int>(std::floor(length_ / a))
+                            : static_cast<int>(std::floor((z_hi - z_lo) / a)) + 1;
+  const double dz = periodic() ? length_ / nz : a;
+  const double z0 = periodic() ? 0.5 * dz : z_lo;
   for (int iy = -nr; iy <= nr; ++iy) {
     for (int ix = -nr; ix <= nr; ++ix) {
       const double x = ix * a, y = iy * a;
       if (x * x + y * y > rho_max * rho_max) continue;
       for (int iz = 0; iz < nz; ++iz)
-        sites.push_back({x, y, z_lo + iz * a});
+        sites.push_back({x, y, z0 + iz * dz});
     }
   }
   if (sites.size() < d.size()) {
@@ -380,7 +463,7 @@ void Mill::fill_packing() {
 }
 
 void Mill::fill_factory() {
-  const ChargeSpec& q = spec_.charge;
+  const ChargeSpec& q = charge_;
   std::vector<double> d = charge_diameters();
   const double dmax = *std::max_element(d.begin(), d.end());
   SplitMix rng(q.seed);
@@ -389,7 +472,14 @@ void Mill::fill_factory() {
   const double rho_max = inner_radius_ - 0.5 * dmax - margin;
   const double height = q.factory_height_m > 0.0 ? q.factory_height_m : 3.0 * dmax;
   const double y_hi = rho_max, y_lo = rho_max - height;
-  const double z_lo = 0.5 * dmax + margin, z_hi = length_ - 0.5 * dmax - margin;
+  // A periodic slice: anywhere in [0, ℓ), clearances by the minimum image in z.
+  const bool wrap = periodic();
+  const double z_lo = wrap ? 0.0 : 0.5 * dmax + margin;
+  const double z_hi = wrap ? length_ : length_ - 0.5 * dmax - margin;
+  auto image = [&](Vec3 e) {
+    if (wrap) e.z -= length_ * std::round(e.z / length_);
+    return e;
+  };
   if (!(rho_max > 0.0) || !(z_hi > z_lo) || !(y_lo > -rho_max)) {
     refuse("the factory region near the roof is smaller than one sphere");
   }
@@ -418,7 +508,7 @@ void Mill::fill_factory() {
       }
       bool clear = true;
       for (const std::size_t i : near) {
-        const Vec3 e = c - p.position(i);
+        const Vec3 e = image(c - p.position(i));
         const double s = r + p.radius[i] + margin;
         if (dot(e, e) < s * s) {
           clear = false;
@@ -427,7 +517,7 @@ void Mill::fill_factory() {
       }
       for (const ParticleSpec& o : placed) {
         if (!clear) break;
-        const Vec3 e = c - o.position;
+        const Vec3 e = image(c - o.position);
         const double s = r + o.radius + margin;
         if (dot(e, e) < s * s) clear = false;
       }
@@ -444,7 +534,7 @@ void Mill::fill_factory() {
     }
     next += placed.size();
     failed_rounds = placed.empty() ? failed_rounds + 1 : 0;
-    if (failed_rounds > 50 || sim_->time() > 10.0 * spec_.charge.settle_max_time_s + 60.0) {
+    if (failed_rounds > 50 || sim_->time() > 10.0 * charge_.settle_max_time_s + 60.0) {
       std::ostringstream s;
       s << "the factory placed " << next << " of " << d.size()
         << " spheres; the region near the roof stays full";
@@ -459,7 +549,7 @@ void Mill::fill_factory() {
 }
 
 void Mill::settle(double t_start) {
-  const ChargeSpec& q = spec_.charge;
+  const ChargeSpec& q = charge_;
   sim_->initialize();
   const double dt = sim_->time_step();
   const auto chunk = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / dt));

@@ -94,6 +94,17 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     clear();
     return;
   }
+  const PeriodicZ pz = periodic_z;
+  if (pz.enabled) {
+    // Wrap before binning; between builds positions move continuously (the skin test
+    // compares with the wrapped reference positions saved below).
+    const auto nn = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (nn >= detail::kParallelMin)
+    for (long k = 0; k < nn; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      p.z[i] = pz.wrap(p.z[i]);
+    }
+  }
 
   // Grid over the bounding box. Min/max reductions are exact, so the grid is the same
   // for any thread count.
@@ -122,12 +133,26 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     throw SimulationError("neighbour list: a particle position is not finite");
   }
   double cell = 2.0 * rmax + skin;
+  const double period = pz.period();
+  if (pz.enabled) {
+    if (!(period >= 3.0 * cell)) {
+      throw InputError("neighbour list: the periodic z period " + std::to_string(period) +
+                       " m holds fewer than 3 cells of 2 r_max + skin = " + std::to_string(cell) +
+                       " m");
+    }
+    lo[2] = pz.lo;
+    hi[2] = pz.hi;
+  }
   long dims[3];
   const double max_cells = std::max(64.0, 4.0 * static_cast<double>(n));
   for (;;) {
     double total = 1.0;
     for (int a = 0; a < 3; ++a) {
       dims[a] = static_cast<long>(std::floor((hi[a] - lo[a]) / cell)) + 1;
+      // Periodic z: whole cells over the period, at least 3 (edge period/dims >= 2 r + skin).
+      if (a == 2 && pz.enabled) {
+        dims[a] = std::max(3L, static_cast<long>(std::floor(period / cell)));
+      }
       total *= static_cast<double>(dims[a]);
     }
     if (total <= max_cells) break;
@@ -135,9 +160,10 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     cell *= std::max(1.01, std::cbrt(total / max_cells));
   }
   const std::size_t ncells = static_cast<std::size_t>(dims[0] * dims[1] * dims[2]);
-  const double inv_cell = 1.0 / cell;
+  const double inv_cell[3] = {1.0 / cell, 1.0 / cell,
+                              pz.enabled ? static_cast<double>(dims[2]) / period : 1.0 / cell};
   auto cell_coord = [&](double v, int a) {
-    const long c = static_cast<long>((v - lo[a]) * inv_cell);
+    const long c = static_cast<long>((v - lo[a]) * inv_cell[a]);
     return std::min(std::max(c, 0L), dims[a] - 1);
   };
 
@@ -202,19 +228,29 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
       const long cy = (static_cast<long>(c) / dims[2]) % dims[1];
       const long cx = static_cast<long>(c) / (dims[2] * dims[1]);
       cand.clear();
+      // The z-neighbours of a row are adjacent cells: one contiguous item range, or two
+      // when the periodic z index wraps (dims[2] >= 3: the three cells are distinct).
+      long zr[2][2] = {{std::max(cz - 1, 0L), std::min(cz + 1, dims[2] - 1)}, {0, -1}};
+      if (pz.enabled && cz == 0) {
+        zr[1][0] = zr[1][1] = dims[2] - 1;
+      } else if (pz.enabled && cz == dims[2] - 1) {
+        zr[1][0] = zr[1][1] = 0;
+      }
+      const int nranges = zr[1][1] >= zr[1][0] ? 2 : 1;
       for (long ax = std::max(cx - 1, 0L); ax <= std::min(cx + 1, dims[0] - 1); ++ax) {
         for (long ay = std::max(cy - 1, 0L); ay <= std::min(cy + 1, dims[1] - 1); ++ay) {
           const long row = (ax * dims[1] + ay) * dims[2];
-          const long z0 = std::max(cz - 1, 0L), z1 = std::min(cz + 1, dims[2] - 1);
-          // The z-neighbours of a row are adjacent cells: one contiguous item range.
-          const std::uint32_t kb = cell_start_[static_cast<std::size_t>(row + z0)];
-          const std::uint32_t ke = cell_start_[static_cast<std::size_t>(row + z1 + 1)];
-          for (std::uint32_t k = kb; k < ke; ++k) {
-            const std::uint32_t j = cell_items_[k];
-            if (p.id[j] <= idi) continue;
-            const double dx = xi - p.x[j], dy = yi - p.y[j], dz = zi - p.z[j];
-            const double cut = ri + p.radius[j] + skin;
-            if (dx * dx + dy * dy + dz * dz < cut * cut) cand.emplace_back(p.id[j], j);
+          for (int r = 0; r < nranges; ++r) {
+            const std::uint32_t kb = cell_start_[static_cast<std::size_t>(row + zr[r][0])];
+            const std::uint32_t ke = cell_start_[static_cast<std::size_t>(row + zr[r][1] + 1)];
+            for (std::uint32_t k = kb; k < ke; ++k) {
+              const std::uint32_t j = cell_items_[k];
+              if (p.id[j] <= idi) continue;
+              const double dx = xi - p.x[j], dy = yi - p.y[j];
+              const double dz = pz.enabled ? pz.image(zi - p.z[j]) : zi - p.z[j];
+              const double cut = ri + p.radius[j] + skin;
+              if (dx * dx + dy * dy + dz * dz < cut * cut) cand.emplace_back(p.id[j], j);
+            }
           }
         }
       }

@@ -64,6 +64,14 @@ Simulation::Simulation(SimulationSettings settings, MaterialTable materials)
   check_setting(s.reorder_every >= 0, "reorder_every must be >= 0");
   check_setting(s.max_overlap_fraction > 0.0 && s.max_overlap_fraction <= 1.0,
                 "max_overlap_fraction must lie in (0, 1], got " + fmt(s.max_overlap_fraction));
+  if (s.periodic_z.enabled) {
+    check_setting(std::isfinite(s.periodic_z.lo) && std::isfinite(s.periodic_z.hi),
+                  "periodic_z: lo and hi must be finite, got lo = " + fmt(s.periodic_z.lo) +
+                      " m, hi = " + fmt(s.periodic_z.hi) + " m");
+    check_setting(s.periodic_z.hi > s.periodic_z.lo,
+                  "periodic_z: hi must exceed lo, got lo = " + fmt(s.periodic_z.lo) +
+                      " m, hi = " + fmt(s.periodic_z.hi) + " m");
+  }
 }
 
 Simulation::~Simulation() = default;
@@ -133,6 +141,15 @@ void Simulation::initialize() {
     }
   }
   skin_ = settings_.skin > 0.0 ? settings_.skin : settings_.skin_fraction * 2.0 * rmax;
+  if (settings_.periodic_z.enabled) {
+    const double cell = 2.0 * rmax + skin_, period = settings_.periodic_z.period();
+    check_setting(period >= 3.0 * cell,
+                  "periodic_z: the period hi - lo = " + fmt(period) +
+                      " m must hold at least 3 neighbour-grid cells of 2 r_max + skin = " +
+                      fmt(cell) + " m (r_max " + fmt(rmax) + " m, skin " + fmt(skin_) +
+                      " m), i.e. be >= " + fmt(3.0 * cell) + " m");
+  }
+  nl_.periodic_z = settings_.periodic_z;
   // Particles appended since the last build keep no wall history yet.
   if (wall_offsets_.empty()) wall_offsets_.assign(1, 0);
   wall_offsets_.resize(p_.size() + 1, wall_offsets_.back());
@@ -313,6 +330,8 @@ void Simulation::pair_forces(double dt) {
   const std::int32_t* mat = p_.material.data();
   double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
   double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
+  const PeriodicZ pz = settings_.periodic_z;  // minimum image in z (off: one predicted branch)
+  const bool periodic = pz.enabled;
 
   for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     std::size_t contacts = 0;
@@ -334,7 +353,8 @@ void Simulation::pair_forces(double dt) {
         }
         const std::uint32_t j = nbr[s];
         const KernelPos& pj = pos[j];
-        const Vec3 d{xi.x - pj.x, xi.y - pj.y, xi.z - pj.z};
+        Vec3 d{xi.x - pj.x, xi.y - pj.y, xi.z - pj.z};
+        if (periodic) d.z = pz.image(d.z);
         const double rj = pj.r;
         const double cut = ri + rj;
         const double r2 = norm2(d);
@@ -576,7 +596,9 @@ double Simulation::potential_energy() const {
     for (std::uint32_t s = nl_.offsets[i]; s < nl_.offsets[i + 1]; ++s) {
       const std::uint32_t j = nl_.neighbors[s];
       const double cut = ri + p_.radius[j];
-      const double r = norm(xi - p_.position(j));
+      Vec3 d = xi - p_.position(j);
+      if (settings_.periodic_z.enabled) d.z = settings_.periodic_z.image(d.z);
+      const double r = norm(d);
       if (r < cut) {
         u += HertzNormal::energy(model_.pair(mi, p_.material[j]).e_star, ri * p_.radius[j] / cut,
                                  cut - r);

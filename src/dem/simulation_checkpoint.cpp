@@ -109,6 +109,8 @@ std::string setup_fingerprint(const SimulationSettings& s, std::size_t materials
     << s.reorder_every << "; max_overlap_fraction " << s.max_overlap_fraction << "; model "
     << s.model.normal << '/' << s.model.damping << '/' << s.model.tangential << '/'
     << s.model.rolling << "; materials " << materials << "; walls " << walls;
+  // Only when on, so that states of non-periodic runs keep their fingerprint.
+  if (s.periodic_z.enabled) o << "; periodic_z " << s.periodic_z.lo << ' ' << s.periodic_z.hi;
   return o.str();
 }
 
@@ -261,6 +263,7 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
     }
   }
   nl_.rolling_history = model_.rolling() == RollingKind::epsd;
+  nl_.periodic_z = settings_.periodic_z;
   visit_list_arrays(nl_, [&](const char* name, auto& v) { get_raw(f, name, v); });
   std::vector<double> x0, y0, z0;
   get_raw(f, "sim.nl.x0", x0);

@@ -79,11 +79,15 @@ struct MillSpec {
   TriangleMesh mesh;
   bool mesh_imported = false;
   std::string wall_type = "mesh";  ///< "mesh" | "cylinder" (analytic, no lifters)
-  /// Axial slice: a short drum of slice_length_m (end walls as configured). Periodic z
-  /// boundaries are not available yet (periodic = true is refused).
+  /// Axial slice: the mill simulates the drum over [0, slice_length_m] instead of its
+  /// full `drum.length_m`, with the charge scaled to the same fill (simulated_charge()).
+  /// periodic = false: a short closed drum (end walls as configured); periodic = true: no
+  /// end walls, the mesh overhangs [0, ℓ] and the engine's z boundary is periodic over
+  /// [0, ℓ) (simulated_drum(); docs/drum.md §11).
   bool slice = false;
   double slice_length_m = 0.5;
   bool periodic = false;
+  /// The charge of the full drum (drum.length_m); a slice inserts its share.
   ChargeSpec charge;
   OmegaSchedule speed = OmegaSchedule::constant(1.5);
   /// Driven: ω is set by the caller (set_omega); the schedule only gives ω(0).
@@ -114,9 +118,22 @@ struct MillSpec {
 /// ball_material, packing_gap, packing_jitter, factory_rate_per_s, factory_height_m,
 /// factory_speed_m_s, settle_ke_j_per_kg, settle_max_s, settle_min_s), [speed]
 /// (RotatingFrame keys: mode, omega_rad_s, ramp/schedule keys), [simulation]
-/// (read_simulation_settings) and [slice] (enabled, length_m, periodic). Every value is
-/// range-checked; the caller runs reject_unknown_keys().
+/// (read_simulation_settings) and [slice] (enabled, length_m, periodic; [drum] and [charge]
+/// stay those of the full drum). Every value is range-checked; the caller runs
+/// reject_unknown_keys().
 MillSpec read_mill_spec(const io::ConfigSection& root, const std::filesystem::path& base_dir);
+
+/// The drum the mill simulates: spec.drum, or for a slice the same cross-section over
+/// [0, slice_length_m]. A periodic slice has no end walls (whatever drum.end_walls says)
+/// and an axial overhang of max(drum.axial_overhang_m, largest radius + skin) at each end,
+/// so no sphere of [0, ℓ) meets the open rim. A slice keeps the full drum's axial segment
+/// length (axial_segments × (ℓ + 2 overhang) / L, rounded up).
+DrumParameters simulated_drum(const MillSpec& spec);
+
+/// The charge the mill inserts: spec.charge, or for a slice the full drum's fill fraction:
+/// ore and ball counts × ℓ / L_drum, rounded to the nearest integer and at least 1 where
+/// the full charge has any.
+ChargeSpec simulated_charge(const MillSpec& spec);
 
 /// How full the drum is.
 struct FillReport {
@@ -133,6 +150,16 @@ struct FillReport {
   double kinetic_energy_j = 0.0;  ///< at the end of settling
   bool settled = false;           ///< the energy criterion was met
   std::uint64_t steps = 0;        ///< engine steps spent filling
+  // Everything above is of the simulated drum (the slice, for a slice). For a slice:
+  bool slice = false;
+  bool periodic = false;
+  double length_m = 0.0;            ///< simulated length (the slice's ℓ, or L)
+  double full_drum_length_m = 0.0;  ///< L_drum
+  std::size_t full_ore_count = 0;   ///< the configured charge of the full drum
+  std::size_t full_ball_count = 0;
+  /// L_drum / ℓ (1 without a slice): multiply the slice's extensive figures (mass, power,
+  /// torque, NZ) by it for the full-drum equivalent.
+  double full_drum_factor = 1.0;
 };
 
 /// Where the charge is (for regime detection: centrifuging, riding over the top).
@@ -164,7 +191,14 @@ class Mill {
 
   Simulation& simulation() { return *sim_; }
   const Simulation& simulation() const { return *sim_; }
+  /// The spec as given (full drum and full charge; see drum() and charge()).
   const MillSpec& spec() const { return spec_; }
+  /// What is simulated: simulated_drum(spec()), simulated_charge(spec()).
+  const DrumParameters& drum() const { return drum_; }
+  const ChargeSpec& charge() const { return charge_; }
+  /// L_drum / ℓ for a slice, else 1 (FillReport::full_drum_factor).
+  double full_drum_factor() const { return report_.full_drum_factor; }
+  bool periodic() const { return spec_.slice && spec_.periodic; }
 
   /// Inserts the charge (spec.charge.fill_method) and settles it with the drum at rest.
   /// InputError (with the fill fraction) when the charge cannot fit. Time restarts at 0
@@ -205,6 +239,7 @@ class Mill {
   /// The drum mesh (null for the cylinder wall).
   const TriangleMesh* mesh() const;
   double radius_m() const { return radius_; }
+  /// Simulated length (the slice's ℓ for a slice; the periodic box is [0, ℓ)).
   double length_m() const { return length_; }
   /// Radius of the lifter tops (= radius_m() without lifters or for imported meshes:
   /// the smallest vertex distance from the axis on the shell side).
@@ -235,6 +270,8 @@ class Mill {
   std::vector<double> charge_diameters() const;
 
   MillSpec spec_;
+  DrumParameters drum_;  // simulated_drum(spec_)
+  ChargeSpec charge_;    // simulated_charge(spec_)
   std::unique_ptr<Simulation> sim_;
   MeshDrumWall* mesh_wall_ = nullptr;
   CylinderWall* cylinder_wall_ = nullptr;

@@ -5,6 +5,7 @@
 // alongside so that the force loop does no lookups; at a rebuild the history moves to
 // the new list by merging the sorted partner ids. A transposed index lets every
 // particle gather, in a fixed order, the reactions of the pairs stored at its partners.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -14,6 +15,30 @@
 #include "sagmill/dem/particles.hpp"
 
 namespace sagmill::dem {
+
+/// An optional periodic boundary along z: the slab [lo, hi) repeats with period hi − lo
+/// (an axially periodic slice of a drum). x and y stay open.
+struct PeriodicZ {
+  bool enabled = false;
+  double lo = 0.0;
+  double hi = 0.0;
+
+  double period() const { return hi - lo; }
+  /// Minimum image of a z separation (|d| < 1.5 periods): d ∓ period beyond half a period.
+  double image(double d) const {
+    const double l = hi - lo;
+    return d > 0.5 * l ? d - l : (d < -0.5 * l ? d + l : d);
+  }
+  /// z moved into [lo, hi) by a whole number of periods (z itself when already inside).
+  double wrap(double z) const {
+    if (z >= lo && z < hi) return z;
+    const double l = hi - lo;
+    double w = z - l * std::floor((z - lo) / l);
+    if (w >= hi) w -= l;  // rounding of the product
+    if (w < lo) w = lo;
+    return w;
+  }
+};
 
 /// History of one pair (or wall) contact: Mindlin shear spring and EPSD rolling spring.
 struct ContactHistory {
@@ -36,9 +61,14 @@ struct PairReaction {
 class NeighborList {
  public:
   /// Builds the list for cut-off r_i + r_j + skin, carrying the history of every pair
-  /// that is still listed. When `reorder` is true, `p` is first permuted along the cell
-  /// order and the permutation (new index k held old index order[k]) is returned in
-  /// `order`; otherwise `order` is left empty. Deterministic for any thread count.
+  /// that is still listed. With `periodic_z` enabled, every z is first wrapped into
+  /// [lo, hi) (the reference positions of the skin test are the wrapped ones), the grid's
+  /// z index wraps around and pairs are found across the boundary by the minimum image;
+  /// the period must hold at least 3 cells of 2 r_max + skin (InputError otherwise), so
+  /// the three z-neighbour cells are distinct and no pair is listed twice. When `reorder` is true,
+  /// `p` is first permuted along the cell order and the permutation (new index k held old index
+  /// order[k]) is returned in `order`; otherwise `order` is left empty. Deterministic for any
+  /// thread count.
   void build(ParticleData& p, double skin, bool reorder, std::vector<std::uint32_t>& order);
 
   /// Largest squared displacement since the last build.
@@ -64,6 +94,8 @@ class NeighborList {
   /// Keep a rolling spring per pair (EPSD); without it, `roll` stays empty and the
   /// force pass moves 24 bytes less per pair.
   bool rolling_history = false;
+  /// Periodic boundary along z (off by default; Simulation sets it from its settings).
+  PeriodicZ periodic_z;
   HugeVector<Spring> shear;
   HugeVector<Spring> roll;
   HugeVector<std::uint8_t> touching;  ///< 1 if the pair was in contact at the last force pass

@@ -43,6 +43,14 @@ struct SimulationSettings {
   /// A contact overlap beyond this fraction of the smaller radius stops the run.
   double max_overlap_fraction = 0.4;
   ContactModelSpec model;
+  /// Optional periodic boundary along z over [lo, hi) (an axially periodic drum slice):
+  /// the broad phase wraps its z cells, the pair loop takes the minimum image of Δz, and
+  /// positions are wrapped into [lo, hi) at every neighbour-list rebuild (in between they
+  /// move continuously, so a particle may be up to about skin/2 outside). Needs lo < hi,
+  /// both finite (checked by the constructor) and a period of at least 3 grid cells,
+  /// hi − lo ≥ 3 (2 r_max + skin) (checked by initialize()). Not read from a config
+  /// section: the mill turns it on for [slice] periodic = true.
+  PeriodicZ periodic_z;
 };
 
 /// Reads the engine settings from a config section: time_step_s, rayleigh_fraction,
