@@ -4,7 +4,9 @@
 // scripts/liggghts/drum.in), dt = 2.7e-4 s, turning at 1.5 rad/s in steady state.
 //
 // The charge is filled (packing), settled and turned for `SAGMILL_BENCH_SPINUP_S` (default
-// 4 s) once, then copied for each run. Options before the benchmark flags:
+// 4 s) once, then copied for each run. BM_SliceStep: the same drum as an axially periodic
+// slice of `SAGMILL_BENCH_SLICE_M` (default 0.5 m) at the same fill (10,000 × ℓ/4 spheres,
+// no end walls, periodic z). Options before the benchmark flags:
 //   --export_stl=FILE   write the default drum mesh as ASCII STL (for LIGGGHTS) and exit
 //   build/tests/bench/bench_drum --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
@@ -51,27 +53,44 @@ MillSpec drum_spec() {
   return s;
 }
 
+MillSpec slice_spec() {
+  MillSpec s = drum_spec();
+  s.slice = true;
+  s.periodic = true;
+  const char* e = std::getenv("SAGMILL_BENCH_SLICE_M");
+  s.slice_length_m = e != nullptr ? std::atof(e) : 0.5;
+  return s;
+}
+
+std::unique_ptr<Mill> spun_up(const MillSpec& spec) {
+  auto m = std::make_unique<Mill>(spec);
+  m->fill();
+  const char* e = std::getenv("SAGMILL_BENCH_SPINUP_S");
+  m->rotate(e != nullptr ? std::atof(e) : 4.0, 0.5);
+  const ChargeState c = m->charge_state();
+  std::fprintf(stderr,
+               "drum: %zu particles over %.3g m%s, fill %.2f %% solid / %.2f %% bulk, power "
+               "%.1f kW (full-drum equivalent %.1f kW), %.0f %% riding over the top\n",
+               m->simulation().particles().size(), m->length_m(),
+               m->periodic() ? " (periodic slice)" : "", 100.0 * m->fill_report().solid_fraction,
+               100.0 * m->fill_report().bulk_fraction, 1e-3 * m->drum_power_w(),
+               1e-3 * m->drum_power_w() * m->full_drum_factor(),
+               100.0 * c.fraction_riding_over_top);
+  return m;
+}
+
 Mill& steady_mill() {
-  static std::unique_ptr<Mill> mill = [] {
-    auto m = std::make_unique<Mill>(drum_spec());
-    m->fill();
-    const char* e = std::getenv("SAGMILL_BENCH_SPINUP_S");
-    m->rotate(e != nullptr ? std::atof(e) : 4.0, 0.5);
-    const ChargeState c = m->charge_state();
-    std::fprintf(stderr,
-                 "drum: %zu particles, fill %.2f %% solid / %.2f %% bulk, power %.1f kW, "
-                 "%.0f %% riding over the top\n",
-                 m->simulation().particles().size(), 100.0 * m->fill_report().solid_fraction,
-                 100.0 * m->fill_report().bulk_fraction, 1e-3 * m->drum_power_w(),
-                 100.0 * c.fraction_riding_over_top);
-    return m;
-  }();
+  static std::unique_ptr<Mill> mill = spun_up(drum_spec());
   return *mill;
 }
 
-void BM_DrumStep(benchmark::State& state) {
+Mill& steady_slice() {
+  static std::unique_ptr<Mill> mill = spun_up(slice_spec());
+  return *mill;
+}
+
+void time_steps(benchmark::State& state, Mill& m) {
   const int threads = static_cast<int>(state.range(0));
-  Mill& m = steady_mill();
   omp_set_num_threads(threads);
   const std::size_t n = m.simulation().particles().size();
   const std::size_t rebuilds0 = m.simulation().neighbor_rebuilds();
@@ -91,9 +110,22 @@ void BM_DrumStep(benchmark::State& state) {
       static_cast<double>(m.stale_queries() - stale0) /
       static_cast<double>(std::max<std::size_t>(1, m.wall_queries() - queries0));
   state.counters["power_kW"] = 1e-3 * m.drum_power_w();
+  // Wall time per simulated second (s/s) and the drum-length-normalised power.
+  state.counters["s_per_sim_s"] =
+      benchmark::Counter(static_cast<double>(steps) * m.simulation().time_step(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["full_drum_kW"] = 1e-3 * m.drum_power_w() * m.full_drum_factor();
   omp_set_num_threads(omp_get_num_procs());
 }
+
+void BM_DrumStep(benchmark::State& state) {
+  time_steps(state, steady_mill());
+}
+void BM_SliceStep(benchmark::State& state) {
+  time_steps(state, steady_slice());
+}
 BENCHMARK(BM_DrumStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
+BENCHMARK(BM_SliceStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
 
 }  // namespace
 

@@ -73,8 +73,8 @@ SliceRun run(double length_m, const std::string& wall, double transient_s, doubl
 }
 
 TEST(ValidatePeriodicSlice, TwiceTheLengthWithTwiceTheParticlesGivesTheSamePowerPerMetre) {
-  const SliceRun a = run(0.3, "cylinder", 1.0, 3.0);
-  const SliceRun b = run(0.6, "cylinder", 1.0, 3.0);
+  const SliceRun a = run(0.3, "cylinder", 1.0, 6.0);
+  const SliceRun b = run(0.6, "cylinder", 1.0, 6.0);
   EXPECT_EQ(a.particles, 250u);
   EXPECT_EQ(b.particles, 500u);
   auto check = [](const char* what, const MeanWithError& u, const MeanWithError& v, double floor) {
@@ -86,7 +86,7 @@ TEST(ValidatePeriodicSlice, TwiceTheLengthWithTwiceTheParticlesGivesTheSamePower
   check("power per metre (W/m)", a.power_per_m, b.power_per_m, 0.03 * b.power_per_m.mean);
   check("x_cm (m)", a.x_cm, b.x_cm, 0.005);
   check("y_cm (m)", a.y_cm, b.y_cm, 0.005);
-  std::printf("[measured] boundary crossings over 3 s: %zu (0.3 m), %zu (0.6 m)\n", a.crossings,
+  std::printf("[measured] boundary crossings over 6 s: %zu (0.3 m), %zu (0.6 m)\n", a.crossings,
               b.crossings);
   EXPECT_GT(a.power_per_m.mean, 0.0);
   EXPECT_GT(a.x_cm.mean, 0.01);  // dragged up on the rising (+x) side
