@@ -184,7 +184,8 @@ void Simulation::rebuild(bool reorder) {
     ++reorders_;
     rebuilds_since_reorder_ = 0;
   }
-  if (!order_.empty() || kpos_.size() != p_.size()) pack_all();
+  // (Periodic z: the build wrapped positions, which the packed copies must see as well.)
+  if (!order_.empty() || kpos_.size() != p_.size() || settings_.periodic_z.enabled) pack_all();
   for (auto& w : walls_) {
     w->rebuild(p_.size(), p_.x.data(), p_.y.data(), p_.z.data(), p_.radius.data(), skin_);
   }

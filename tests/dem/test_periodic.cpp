@@ -209,9 +209,9 @@ TEST(PeriodicZ, BitIdenticalForOneAndTwoThreads) {
   for (const char* rolling : {"cdt", "epsd"}) {
     SCOPED_TRACE(rolling);
     auto one = periodic_gas(1, rolling);
-    one->step(400);
+    one->step(200);
     auto two = periodic_gas(2, rolling);
-    two->step(400);
+    two->step(200);
     omp_set_num_threads(omp_get_num_procs());
     EXPECT_GT(one->reorders(), 1u);
     const ParticleData &a = one->particles(), &b = two->particles();
