@@ -749,9 +749,14 @@ class Run {
                 j["steady_state"]["reached"].get<bool>() ? "steady" : "NOT SETTLED",
                 j["steady_state"]["average_start_s"].get<double>(),
                 j["steady_state"]["average_end_s"].get<double>());
-    std::printf("NZ all %s, free flight %s\n",
+    std::printf("NZ all %s, free flight %s%s\n",
                 ms(p["dropping_zone"]["nz_all"], "%.2f ± %.2f").c_str(),
-                ms(p["dropping_zone"]["nz_free_flight"], "%.2f ± %.2f").c_str());
+                ms(p["dropping_zone"]["nz_free_flight"], "%.2f ± %.2f").c_str(),
+                j.contains("full_drum_equivalent")
+                    ? (" (in the slice; full-drum equivalent " +
+                       ms(j["full_drum_equivalent"]["nz_all"], "%.1f ± %.1f") + ")")
+                          .c_str()
+                    : "");
     std::printf("power %s kW, torque %s kN m", ms(p["power_kw"], "%.3f ± %.3f").c_str(),
                 ms(p["torque_kn_m"], "%.3f ± %.3f").c_str());
     if (j.contains("full_drum_equivalent")) {

@@ -81,6 +81,45 @@ double se(const nlohmann::json& j) {
   return j["standard_error"].get<double>();
 }
 
+// A periodic slice of a Φ1 × 0.8 m drum (800 ore over the full length): the summary says
+// what its figures are of, inserts the slice's share of the charge at the full drum's fill
+// and scales the extensive figures by L/ℓ in full_drum_equivalent (and nowhere else).
+TEST(SagDem, APeriodicSliceReportsItsOwnFiguresAndTheFullDrumEquivalent) {
+  TempDir dir;
+  const fs::path cfg = dir / "slice.toml";
+  std::string text = replaced(small_config("[output]\nvtk = false\npng = false\n"
+                                           "[slice]\nenabled = true\nlength_m = 0.2\n"
+                                           "periodic = true\n"),
+                              "length_m = 0.2\nshell", "length_m = 0.8\nshell");
+  text = replaced(text, "ore_count = 200", "ore_count = 800");
+  sagmill::io::write_file_atomically(cfg, text);
+  const auto r = run_command(dem("run " + cfg.string() + " --out " + (dir / "out").string() +
+                                 " --quiet --max-time 1.5 --average 0.5"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read(dir / "out" / "summary.json"));
+  const auto& sl = j["drum"]["slice"];
+  EXPECT_TRUE(sl["enabled"].get<bool>());
+  EXPECT_TRUE(sl["periodic"].get<bool>());
+  EXPECT_DOUBLE_EQ(sl["length_m"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(sl["full_drum_length_m"].get<double>(), 0.8);
+  EXPECT_DOUBLE_EQ(sl["full_drum_factor"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(j["drum"]["length_m"].get<double>(), 0.2);
+  EXPECT_EQ(j["fill"]["inserted"].get<int>(), 200);
+  EXPECT_EQ(j["fill"]["full_drum_ore_count"].get<int>(), 800);
+  const auto& f = j["full_drum_equivalent"];
+  const auto& p = j["probes"];
+  EXPECT_GT(mean(p["power_kw"]), 0.0);
+  EXPECT_DOUBLE_EQ(mean(f["power_kw"]), 4.0 * mean(p["power_kw"]));
+  EXPECT_DOUBLE_EQ(se(f["power_kw"]), 4.0 * se(p["power_kw"]));
+  EXPECT_DOUBLE_EQ(mean(f["torque_kn_m"]), 4.0 * mean(p["torque_kn_m"]));
+  EXPECT_DOUBLE_EQ(mean(f["nz_all"]), 4.0 * mean(p["dropping_zone"]["nz_all"]));
+  EXPECT_DOUBLE_EQ(f["charge_mass_kg"].get<double>(),
+                   4.0 * j["fill"]["charge_mass_kg"].get<double>());
+  // A whole-drum run has no such block.
+  EXPECT_FALSE(summary_at(0.0).contains("full_drum_equivalent"));
+  EXPECT_FALSE(summary_at(0.0)["drum"]["slice"]["enabled"].get<bool>());
+}
+
 TEST(SagDem, AtRestNothingFallsIntoTheDroppingZoneAndNoPowerIsDrawn) {
   const auto& j = summary_at(0.0);
   const auto& p = j["probes"];
