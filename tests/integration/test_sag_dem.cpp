@@ -253,6 +253,34 @@ TEST(SagDem, ResumeFromACheckpointIsBitIdenticalToAnUninterruptedRun) {
   EXPECT_EQ(jb["timings"]["sessions"].get<int>(), 2);
 }
 
+// The same for a periodic slice (wrapped positions, straddling pairs, the open mesh), resumed
+// on another thread count.
+TEST(SagDem, ResumeOfAPeriodicSliceIsBitIdenticalToAnUninterruptedRun) {
+  TempDir dir;
+  const fs::path cfg = dir / "s.toml";
+  std::string text = replaced(
+      small_config("[output]\nvtk_interval_s = 0.5\npng = false\ncheckpoint_interval_s = 0.7\n"
+                   "[slice]\nenabled = true\nlength_m = 0.2\nperiodic = true\n"),
+      "length_m = 0.2\nshell", "length_m = 0.4\nshell");
+  text = replaced(text, "ore_count = 200", "ore_count = 400");
+  sagmill::io::write_file_atomically(cfg, text);
+  auto a = run_command(
+      dem("run " + cfg.string() + " --out " + (dir / "a").string() + " --quiet --threads 2"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_TRUE(fs::exists(dir / "a" / "checkpoint.sgck"));
+  auto b = run_command(dem("resume " + (dir / "a" / "checkpoint.sgck").string() + " --out " +
+                           (dir / "b").string() + " --quiet --threads 1"));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const Outputs oa = outputs(dir / "a"), ob = outputs(dir / "b");
+  EXPECT_FALSE(oa.csv.empty());
+  EXPECT_TRUE(oa.csv == ob.csv) << "time series differ after resume";
+  EXPECT_TRUE(oa.vtk_last == ob.vtk_last) << "final particle states differ after resume";
+  EXPECT_EQ(oa.probes, ob.probes);
+  const auto ja = nlohmann::json::parse(read(dir / "a" / "summary.json"));
+  EXPECT_TRUE(ja["drum"]["slice"]["periodic"].get<bool>());
+  EXPECT_EQ(ja["fill"]["inserted"].get<int>(), 200);
+}
+
 TEST(SagDem, ACorruptOrForeignCheckpointIsRefused) {
   TempDir dir;
   const fs::path cfg = dir / "c.toml";
