@@ -15,6 +15,8 @@
 // into the charge: T_z = −(torque of the particles on the drum about z, rolling couples
 // included), P = T_z·ω. The contact power Σ F·v_wall equals T_z·ω up to round-off when
 // there is no rolling resistance (it misses the rolling couples' work; docs/drum.md §9).
+// A slice (spec.slice) simulates [0, ℓ] of the drum with the full drum's fill; every figure
+// is then of the slice (× full_drum_factor() for the full-drum equivalent; §11).
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
