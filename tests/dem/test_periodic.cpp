@@ -34,6 +34,50 @@ double rel(double a, double b) {
   return scale == 0.0 ? 0.0 : std::abs(a - b) / scale;
 }
 
+// Every pair within r_i + r_j + skin by the minimum image listed exactly once, at the smaller
+// stable id; positions wrapped into [lo, hi). Periods of exactly 3 cells and of many.
+TEST(PeriodicZ, NeighborListMatchesBruteForceWithTheMinimumImage) {
+  for (const double period : {3.0 * (2 * 0.03 + 0.005) + 1e-9, 0.5, 1.7}) {
+    SCOPED_TRACE(period);
+    ParticleData p;
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double lo = -0.3;
+    for (std::uint64_t i = 0; i < 2500; ++i) {
+      // z spread over three periods around the box: the build wraps them.
+      p.push_back({u(rng) * 0.6, u(rng) * 0.4, lo + (3.0 * u(rng) - 1.0) * period}, {}, {},
+                  0.01 + 0.02 * u(rng), 1.0, 1.0, 0, i);
+    }
+    NeighborList nl;
+    nl.periodic_z = {true, lo, lo + period};
+    std::vector<std::uint32_t> order;
+    const double skin = 0.005;
+    nl.build(p, skin, true, order);
+    std::set<std::pair<std::uint64_t, std::uint64_t>> listed, expected;
+    std::size_t across = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      EXPECT_GE(p.z[i], lo);
+      EXPECT_LT(p.z[i], lo + period);
+      for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
+        const auto j = nl.neighbors[s];
+        EXPECT_GT(p.id[j], p.id[i]);
+        EXPECT_TRUE(listed.insert({p.id[i], p.id[j]}).second) << "listed twice";
+        across += std::abs(p.z[i] - p.z[j]) > 0.5 * period;
+      }
+      for (std::size_t j = 0; j < p.size(); ++j) {
+        if (p.id[j] <= p.id[i]) continue;
+        const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+        double dz = std::fmod(std::abs(p.z[i] - p.z[j]), period);
+        dz = std::min(dz, period - dz);
+        const double cut = p.radius[i] + p.radius[j] + skin;
+        if (dx * dx + dy * dy + dz * dz < cut * cut) expected.insert({p.id[i], p.id[j]});
+      }
+    }
+    EXPECT_EQ(listed, expected);
+    EXPECT_GT(across, 20u);  // pairs found through the boundary
+  }
+}
+
 // Two spheres meeting obliquely (with spin and friction) either in the middle of the box
 // [-0.5, 0.5) (around z = 0) or straddling z = 0.5 ≡ -0.5. The second configuration is the first
 // shifted by half a period, so the motion relative to the box differs and the physics must not.
