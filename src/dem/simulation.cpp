@@ -444,7 +444,7 @@ template <RollingKind kRolling>
   const std::uint64_t reach = wall_reach_[i];
   const std::size_t nwalls = walls_.size();
   Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-  auto& out = wall_chunk_out_[chunk];
+  std::vector<WallEntry>& out = wall_chunk_out_[chunk];
   const Vec3 xi = p_.position(i);
   const double ri = p_.radius[i], mi = p_.mass[i];
   const Vec3 vi = p_.velocity(i), wi = p_.angular_velocity(i);
@@ -462,7 +462,10 @@ template <RollingKind kRolling>
   for (std::size_t q = 0; q < sc.contacts.size(); ++q) {
     const WallContact& wc = sc.contacts[q];
     const std::uint32_t w = sc.wall_of[q];
-    WallEntry e{w, wc.feature, ContactHistory{}, {}, {}, 0.0};
+    // The entry is built in place in the chunk's output (no zeroed temporary to copy).
+    WallEntry& e = out.emplace_back();
+    e.wall = w;
+    e.feature = wc.feature;
     bool onset = true;
     for (std::uint32_t o = ob; o < oe; ++o) {
       if (wall_entries_[o].wall == w && wall_entries_[o].feature == wc.feature) {
@@ -496,7 +499,6 @@ template <RollingKind kRolling>
     e.force = c.force;
     e.torque = cross(wc.point, -c.force) - c.rolling;
     e.power = dot(c.force, wc.wall_velocity);
-    out.push_back(e);
   }
   wall_count_[i] = static_cast<std::uint32_t>(sc.contacts.size());
 }
