@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "parallel.hpp"
 #include "sagmill/io/error.hpp"
@@ -261,15 +262,24 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
           for (int r = 0; r < nranges; ++r) {
             const std::uint32_t kb = start[static_cast<std::size_t>(row + zr[r][0])];
             const std::uint32_t ke = start[static_cast<std::size_t>(row + zr[r][1] + 1)];
-            for (std::uint32_t k = kb; k < ke; ++k) {
-              // Distance first: it rejects ~85 % of the candidates, the id test half.
-              const CellItem& c = cells[k];
-              const double dx = xi - c.x, dy = yi - c.y;
-              const double dz = periodic ? pz.image(zi - c.z) : zi - c.z;
-              const double cut = ri + c.r + sk;
-              if (dx * dx + dy * dy + dz * dz < cut * cut && c.id > idi) {
-                cand.emplace_back(c.id, c.j);
+            // Distance first: it rejects ~85 % of the candidates, the id test half. The
+            // minimum image is a separate instantiation so the open case has no branch.
+            auto scan = [&](auto periodic_z) {
+              for (std::uint32_t k = kb; k < ke; ++k) {
+                const CellItem& c = cells[k];
+                const double dx = xi - c.x, dy = yi - c.y;
+                double dz = zi - c.z;
+                if constexpr (decltype(periodic_z)::value) dz = pz.image(dz);
+                const double cut = ri + c.r + sk;
+                if (dx * dx + dy * dy + dz * dz < cut * cut && c.id > idi) {
+                  cand.emplace_back(c.id, c.j);
+                }
               }
+            };
+            if (periodic) {
+              scan(std::true_type{});
+            } else {
+              scan(std::false_type{});
             }
           }
         }
