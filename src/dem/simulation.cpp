@@ -20,7 +20,6 @@ using detail::for_each_chunk;
 
 struct Simulation::Scratch {
   std::vector<WallContact> contacts;
-  std::vector<std::uint32_t> wall_of;
 };
 
 namespace {
@@ -439,68 +438,69 @@ void Simulation::pair_forces(double dt) {
 
 // Out of line: most particles touch no wall, and inlined this would crowd the gather loop.
 template <RollingKind kRolling>
-[[gnu::noinline]] void Simulation::wall_forces(std::size_t chunk, std::size_t i, double dt, Vec3& f,
-                                               Vec3& t) {
+[[gnu::noinline]] void Simulation::wall_forces(std::size_t chunk, std::size_t i, double dt,
+                                               Scratch& sc, Vec3& f, Vec3& t) {
   const std::uint64_t reach = wall_reach_[i];
   const std::size_t nwalls = walls_.size();
-  Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
   std::vector<WallEntry>& out = wall_chunk_out_[chunk];
   const Vec3 xi = p_.position(i);
   const double ri = p_.radius[i], mi = p_.mass[i];
   const Vec3 vi = p_.velocity(i), wi = p_.angular_velocity(i);
-  sc.contacts.clear();
-  sc.wall_of.clear();
-  for (std::size_t w = 0; w < nwalls; ++w) {
-    if (w < 64 && ((reach >> w) & 1U) == 0) continue;
-    walls_[w]->find_contacts(i, xi, ri, sc.contacts);
-    sc.wall_of.resize(sc.contacts.size(), static_cast<std::uint32_t>(w));
-  }
   const PairCoefficients* row =
       model_.table() + static_cast<std::size_t>(p_.material[i]) * model_.material_count();
   const double max_ov = settings_.max_overlap_fraction;
   const std::uint32_t ob = wall_offsets_[i], oe = wall_offsets_[i + 1];
-  for (std::size_t q = 0; q < sc.contacts.size(); ++q) {
-    const WallContact& wc = sc.contacts[q];
-    const std::uint32_t w = sc.wall_of[q];
-    // The entry is built in place in the chunk's output (no zeroed temporary to copy).
-    WallEntry& e = out.emplace_back();
-    e.wall = w;
-    e.feature = wc.feature;
-    bool onset = true;
-    for (std::uint32_t o = ob; o < oe; ++o) {
-      if (wall_entries_[o].wall == w && wall_entries_[o].feature == wc.feature) {
-        e.history = wall_entries_[o].history;
-        onset = false;
-        break;
+  std::uint32_t count = 0;
+  // Walls in order, each wall's contacts in its order: the same sequence for any thread
+  // count.
+  for (std::size_t wall = 0; wall < nwalls; ++wall) {
+    if (wall < 64 && ((reach >> wall) & 1U) == 0) continue;
+    sc.contacts.clear();
+    walls_[wall]->find_contacts(i, xi, ri, sc.contacts);
+    const auto w = static_cast<std::uint32_t>(wall);
+    for (std::size_t q = 0; q < sc.contacts.size(); ++q) {
+      const WallContact& wc = sc.contacts[q];
+      // The entry is built in place in the chunk's output (no zeroed temporary to copy).
+      WallEntry& e = out.emplace_back();
+      e.wall = w;
+      e.feature = wc.feature;
+      bool onset = true;
+      for (std::uint32_t o = ob; o < oe; ++o) {
+        if (wall_entries_[o].wall == w && wall_entries_[o].feature == wc.feature) {
+          e.history = wall_entries_[o].history;
+          onset = false;
+          break;
+        }
       }
+      if (record_impacts_ && onset) {
+        const double vn = dot(vi - wc.wall_velocity, wc.normal);
+        impacts_[chunk].push_back(
+            {p_.material[i], wall_material_[w], static_cast<int>(w), 0.5 * mi * vn * vn});
+      }
+      if (wc.overlap > max_ov * ri && faults_[chunk].what.empty()) {
+        faults_[chunk].what = overlap_fault(i, "wall " + std::to_string(w), wc.overlap, ri);
+      }
+      ContactKinematics k;
+      k.n = wc.normal;
+      k.overlap = wc.overlap;
+      const double ci = ri - wc.overlap;
+      k.v_rel = vi - wc.wall_velocity;
+      k.arm_omega = wi * ci;
+      k.omega_rel = wi - wc.wall_angular_velocity;
+      k.r_eff = ri;
+      k.m_eff = mi;
+      k.i_roll = p_.inertia[i] + mi * ri * ri;
+      const ContactForces c = evaluate_contact<kRolling>(row[wall_material_[w]], k, dt,
+                                                         e.history.shear, e.history.roll);
+      f += c.force;
+      t += c.rolling - cross(k.n, c.tangential) * ci;
+      e.force = c.force;
+      e.torque = cross(wc.point, -c.force) - c.rolling;
+      e.power = dot(c.force, wc.wall_velocity);
+      ++count;
     }
-    if (record_impacts_ && onset) {
-      const double vn = dot(vi - wc.wall_velocity, wc.normal);
-      impacts_[chunk].push_back(
-          {p_.material[i], wall_material_[w], static_cast<int>(w), 0.5 * mi * vn * vn});
-    }
-    if (wc.overlap > max_ov * ri && faults_[chunk].what.empty()) {
-      faults_[chunk].what = overlap_fault(i, "wall " + std::to_string(w), wc.overlap, ri);
-    }
-    ContactKinematics k;
-    k.n = wc.normal;
-    k.overlap = wc.overlap;
-    const double ci = ri - wc.overlap;
-    k.v_rel = vi - wc.wall_velocity;
-    k.arm_omega = wi * ci;
-    k.omega_rel = wi - wc.wall_angular_velocity;
-    k.r_eff = ri;
-    k.m_eff = mi;
-    k.i_roll = p_.inertia[i] + mi * ri * ri;
-    const ContactForces c =
-        evaluate_contact<kRolling>(row[wall_material_[w]], k, dt, e.history.shear, e.history.roll);
-    f += c.force;
-    t += c.rolling - cross(k.n, c.tangential) * ci;
-    e.force = c.force;
-    e.torque = cross(wc.point, -c.force) - c.rolling;
-    e.power = dot(c.force, wc.wall_velocity);
   }
-  wall_count_[i] = static_cast<std::uint32_t>(sc.contacts.size());
+  wall_count_[i] = count;
 }
 
 template <RollingKind kRolling>
@@ -510,7 +510,8 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
     // Locals, not captured references, for the same reason as in pair_forces; the rare
     // wall contacts live in wall_forces so that this loop keeps its registers.
     const Vec3 g = settings_.gravity;
-    const double step = dt_;
+    const double step = dt_, half_kick = kick;
+    const bool drift_too = drift;
     const std::uint32_t* poff = nl_.partner_offsets.data();
     const PairReaction* reaction = nl_.reaction.data();
     const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
@@ -524,6 +525,7 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
     double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
     KernelPos* kpos = kpos_.data();
     KernelDyn* kdyn = kdyn_.data();
+    Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     double moved2 = 0.0;
     wall_chunk_out_[chunk].clear();
     for (std::size_t i = begin; i < end; ++i) {
@@ -533,7 +535,7 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
         t += Vec3{reaction[k].t[0], reaction[k].t[1], reaction[k].t[2]};
       }
       if (wall_reach[i] != 0 || many_walls) {
-        wall_forces<kRolling>(chunk, i, dt, f, t);
+        wall_forces<kRolling>(chunk, i, dt, sc, f, t);
       } else {
         wall_count[i] = 0;
       }
@@ -542,15 +544,15 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
       fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
       tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
       // The state is updated in registers and stored once.
-      const double a = kick / mi, b = kick / ii;
+      const double a = half_kick / mi, b = half_kick / ii;
       const Vec3 xi{x[i], y[i], z[i]};
       Vec3 v{vx[i], vy[i], vz[i]}, w{wx[i], wy[i], wz[i]};
-      if (kick > 0.0) {
+      if (half_kick > 0.0) {
         v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
         w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
       }
       if (!(finite(xi) && finite(v) && finite(w))) non_finite_fault(chunk, i, v, w);
-      if (drift) {
+      if (drift_too) {
         v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
         w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
         const Vec3 xn{xi.x + step * v.x, xi.y + step * v.y, xi.z + step * v.z};
@@ -560,7 +562,7 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
         const double dx = xn.x - x0[i], dy = xn.y - y0[i], dz = xn.z - z0[i];
         moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
       }
-      if (kick > 0.0 || drift) {
+      if (half_kick > 0.0 || drift_too) {
         vx[i] = v.x, vy[i] = v.y, vz[i] = v.z;
         wx[i] = w.x, wy[i] = w.y, wz[i] = w.z;
       }

@@ -208,7 +208,8 @@ class Simulation {
   template <RollingKind kRolling>
   void gather_forces(double dt_history, double kick, bool drift);
   template <RollingKind kRolling>
-  void wall_forces(std::size_t chunk, std::size_t i, double dt_history, Vec3& f, Vec3& t);
+  void wall_forces(std::size_t chunk, std::size_t i, double dt_history, Scratch& sc, Vec3& f,
+                   Vec3& t);
   void non_finite_fault(std::size_t chunk, std::size_t i, const Vec3& v, const Vec3& w);
   void finish_wall_entries();
   void check_faults();
