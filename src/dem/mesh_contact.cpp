@@ -64,6 +64,23 @@ MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_r
   const Vec3 diag = mesh.bounds().extent();
   tol_ = 1e-9 * std::max(norm(diag), 1e-3);
   const double cos_tol = std::cos(coplanar_tolerance_rad);
+  cos_merge_ = std::cos(std::min(3.0 * smooth_angle_, 1.5));
+  planes_.resize(nt);
+  edges_.assign(nt, TriangleEdges{});
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = mesh.triangle(t);
+    planes_[t].point = mesh.vertex(tri[0]);
+    planes_[t].normal = mesh.normal(t);
+    if (norm2(mesh.normal(t)) == 0.0) continue;  // degenerate: no lateral test
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = mesh.vertex(tri[k]);
+      const Vec3 m = cross(mesh.normal(t), mesh.vertex(tri[(k + 1) % 3]) - p);
+      const double l = norm(m);
+      if (l == 0.0) continue;
+      edges_[t].inward[k] = m / l;
+      edges_[t].offset[k] = dot(p, edges_[t].inward[k]);
+    }
+  }
 
   // 1. Planar patches: flood fill through manifold edges from the lowest unassigned
   //    triangle, comparing normals and plane offsets with the seed (no drift).
@@ -265,89 +282,137 @@ struct Candidate {
 
 }  // namespace
 
+namespace {
+
+/// Rule a and the per-feature candidate of one triangle that passed the plane test, merged
+/// into `found` by rule b. Returns nothing: a triangle without a contact leaves `found` as it
+/// was.
+void add_candidate(const MeshFeatures& features, std::uint32_t t, const Vec3& centre, double radius,
+                   double tol, std::vector<Candidate>& found) {
+  const TriangleMesh& mesh = features.mesh();
+  const auto& tri = mesh.triangle(t);
+  const Vec3& a = mesh.vertex(tri[0]);
+  const Vec3& b = mesh.vertex(tri[1]);
+  const Vec3& c = mesh.vertex(tri[2]);
+  const Vec3& nt = mesh.normal(t);
+
+  const ClosestPoint cp = closest_point_on_triangle(centre, a, b, c);
+  std::uint64_t feature = 0;
+  switch (cp.region) {
+    case TriangleRegion::face:
+      feature = features.patch_of(t);
+      break;
+    case TriangleRegion::edge0:
+      feature = features.edge_feature(mesh.triangle_edges(t)[0]);
+      break;
+    case TriangleRegion::edge1:
+      feature = features.edge_feature(mesh.triangle_edges(t)[1]);
+      break;
+    case TriangleRegion::edge2:
+      feature = features.edge_feature(mesh.triangle_edges(t)[2]);
+      break;
+    case TriangleRegion::vertex0:
+      feature = features.vertex_feature(tri[0]);
+      break;
+    case TriangleRegion::vertex1:
+      feature = features.vertex_feature(tri[1]);
+      break;
+    case TriangleRegion::vertex2:
+      feature = features.vertex_feature(tri[2]);
+      break;
+  }
+  const Vec3 d = centre - cp.point;
+  Candidate cand{feature, 0.0, {}, {}, t, false};
+  if (feature_kind(feature) == FeatureKind::patch) {
+    // Rule a: the analytic plane contact of the patch, if the foot lies in the patch.
+    const Vec3& n = features.patch_normal(t);
+    const double s = dot(centre - features.patch_point(t), n);
+    if (s >= radius || s <= -radius) return;
+    if (cp.region != TriangleRegion::face && norm(d - dot(d, n) * n) > tol) return;
+    cand.distance = s;
+    cand.point = centre - s * n;
+    cand.normal = n;
+  } else {
+    const double dist = norm(d);
+    if (dist >= radius) return;
+    if (dot(d, nt) < 0.0) return;  // behind the triangle: the wall's far side
+    const bool at_vertex = cp.region == TriangleRegion::vertex0 ||
+                           cp.region == TriangleRegion::vertex1 ||
+                           cp.region == TriangleRegion::vertex2;
+    if (feature_kind(feature) == FeatureKind::crease && at_vertex) {
+      // A vertex in the middle of a straight crease: only the foot on the line counts.
+      const Vec3 dir = features.edge_direction(feature_index(feature));
+      if (std::abs(dot(d, dir)) > tol) return;
+    }
+    cand.distance = dist;
+    cand.point = cp.point;
+    cand.normal = dist > 0.0 ? d / dist : nt;
+  }
+  // Rule b: one contact per feature, its closest member (ties: lowest triangle).
+  for (Candidate& f : found) {
+    if (f.feature != cand.feature) continue;
+    if (cand.distance < f.distance || (cand.distance == f.distance && cand.triangle < f.triangle)) {
+      f = cand;
+    }
+    return;
+  }
+  found.push_back(cand);
+}
+
+}  // namespace
+
 void sphere_mesh_contacts(const MeshFeatures& features, const std::uint32_t* candidates,
                           std::size_t n_candidates, const Vec3& centre, double radius,
                           std::vector<WallContact>& out) {
-  thread_local std::vector<Candidate> found;
-  found.clear();
-  const TriangleMesh& mesh = features.mesh();
+  // Cheap rejection first, on the packed triangle planes (one cache line per triangle, no
+  // indirection): a triangle whose plane is r or more from the centre cannot touch the
+  // sphere. Most cached candidates end here; the rest of the function only runs for a
+  // sphere that has at least one survivor. The test is the one the contact rule always
+  // made (s = (c − a)·n_t with the same a and n_t), so the contacts are unchanged.
+  const MeshFeatures::TrianglePlane* planes = features.triangle_planes();
+  const MeshFeatures::TriangleEdges* edges = features.triangle_edges();
+  std::vector<Candidate>* found_ptr = nullptr;
   const double tol = features.length_tolerance();
-
+  const double reach2 = (radius + tol) * (radius + tol);
   for (std::size_t i = 0; i < n_candidates; ++i) {
     const std::uint32_t t = candidates[i];
-    const auto& tri = mesh.triangle(t);
-    const Vec3& a = mesh.vertex(tri[0]);
-    const Vec3& b = mesh.vertex(tri[1]);
-    const Vec3& c = mesh.vertex(tri[2]);
-    // Cheap rejection on the triangle's plane before the full closest point.
-    const Vec3& nt = mesh.normal(t);
-    const double s_tri = dot(centre - a, nt);
+    const MeshFeatures::TrianglePlane& pl = planes[t];
+    const double s_tri = dot(centre - pl.point, pl.normal);
     if (s_tri >= radius || s_tri <= -radius) continue;
+    // Lateral test: the centre's foot on the plane lies `out` beyond an edge line of the
+    // triangle, so the sphere is at least √(s² + out²) from it. Beyond r + tol no rule can
+    // accept the triangle (a face or flat-edge contact needs the foot within tol of the
+    // triangle; an edge or vertex contact a distance below r), so it is skipped before the
+    // exact closest point. Rounding here is ~1e-16 m, far below tol (1e-9 × mesh size).
+    const MeshFeatures::TriangleEdges& ed = edges[t];
+    const double e0 = dot(centre, ed.inward[0]) - ed.offset[0];
+    const double e1 = dot(centre, ed.inward[1]) - ed.offset[1];
+    const double e2 = dot(centre, ed.inward[2]) - ed.offset[2];
+    const double out_by = std::max({0.0, -e0, -e1, -e2});
+    if (s_tri * s_tri + out_by * out_by > reach2) continue;
+    if (found_ptr == nullptr) {
+      thread_local std::vector<Candidate> found_tls;
+      found_ptr = &found_tls;
+      found_ptr->clear();
+    }
+    add_candidate(features, t, centre, radius, tol, *found_ptr);
+  }
+  if (found_ptr == nullptr || found_ptr->empty()) return;
+  std::vector<Candidate>& found = *found_ptr;
 
-    const ClosestPoint cp = closest_point_on_triangle(centre, a, b, c);
-    std::uint64_t feature = 0;
-    switch (cp.region) {
-      case TriangleRegion::face:
-        feature = features.patch_of(t);
-        break;
-      case TriangleRegion::edge0:
-        feature = features.edge_feature(mesh.triangle_edges(t)[0]);
-        break;
-      case TriangleRegion::edge1:
-        feature = features.edge_feature(mesh.triangle_edges(t)[1]);
-        break;
-      case TriangleRegion::edge2:
-        feature = features.edge_feature(mesh.triangle_edges(t)[2]);
-        break;
-      case TriangleRegion::vertex0:
-        feature = features.vertex_feature(tri[0]);
-        break;
-      case TriangleRegion::vertex1:
-        feature = features.vertex_feature(tri[1]);
-        break;
-      case TriangleRegion::vertex2:
-        feature = features.vertex_feature(tri[2]);
-        break;
-    }
-    const Vec3 d = centre - cp.point;
-    Candidate cand{feature, 0.0, {}, {}, t, false};
-    if (feature_kind(feature) == FeatureKind::patch) {
-      // Rule a: the analytic plane contact of the patch, if the foot lies in the patch.
-      const Vec3& n = features.patch_normal(t);
-      const double s = dot(centre - features.patch_point(t), n);
-      if (s >= radius || s <= -radius) continue;
-      if (cp.region != TriangleRegion::face && norm(d - dot(d, n) * n) > tol) continue;
-      cand.distance = s;
-      cand.point = centre - s * n;
-      cand.normal = n;
-    } else {
-      const double dist = norm(d);
-      if (dist >= radius) continue;
-      if (dot(d, nt) < 0.0) continue;  // behind the triangle: the wall's far side
-      const bool at_vertex = cp.region == TriangleRegion::vertex0 ||
-                             cp.region == TriangleRegion::vertex1 ||
-                             cp.region == TriangleRegion::vertex2;
-      if (feature_kind(feature) == FeatureKind::crease && at_vertex) {
-        // A vertex in the middle of a straight crease: only the foot on the line counts.
-        const Vec3 dir = features.edge_direction(feature_index(feature));
-        if (std::abs(dot(d, dir)) > tol) continue;
-      }
-      cand.distance = dist;
-      cand.point = cp.point;
-      cand.normal = dist > 0.0 ? d / dist : nt;
-    }
-    // Rule b: one contact per feature, its closest member (ties: lowest triangle).
-    bool merged = false;
-    for (Candidate& f : found) {
-      if (f.feature != cand.feature) continue;
-      if (cand.distance < f.distance ||
-          (cand.distance == f.distance && cand.triangle < f.triangle)) {
-        f = cand;
-      }
-      merged = true;
-      break;
-    }
-    if (!merged) found.push_back(cand);
+  if (found.size() == 1) {
+    // Rules c and d with a single contact: nothing to drop (a crease's or corner's
+    // neighbours are patches and creases, none of them present) and nothing to merge; the
+    // contact takes its smooth group's id when it has one.
+    const Candidate& x = found.front();
+    const std::uint64_t g = features.group_of_feature(x.feature);
+    WallContact wc;
+    wc.overlap = radius - x.distance;
+    wc.feature = g != kNoPatch ? g : x.feature;
+    wc.point = x.point;
+    wc.normal = x.normal;
+    out.push_back(wc);
+    return;
   }
 
   // Rule c: a crease or corner contact is no local minimum when a neighbouring patch (or,
@@ -386,7 +451,7 @@ void sphere_mesh_contacts(const MeshFeatures& features, const std::uint32_t* can
   };
   thread_local std::vector<Merged> merged;
   merged.clear();
-  const double cos_merge = std::cos(std::min(3.0 * features.smooth_angle(), 1.5));
+  const double cos_merge = features.merge_cos();
   std::sort(found.begin(), found.end(),
             [](const Candidate& x, const Candidate& y) { return x.feature < y.feature; });
   for (const Candidate& x : found) {

@@ -33,26 +33,38 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   theta_at_rebuild_ = motion_.angle();
   centre0_.resize(n);
   reach_.resize(n);
-  std::vector<std::vector<std::uint32_t>> lists(n);
+  offset_.assign(n + 1, 0);
+  // Candidates per block of spheres into the block's own (reused) buffer, then one prefix
+  // sum and copy: no allocation per sphere.
+  constexpr std::size_t kBlock = 256;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  if (block_ids_.size() < blocks) block_ids_.resize(blocks);
   double max_rho = 0.0;
-  const auto count = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(dynamic, 64) reduction(max : max_rho)
-  for (std::ptrdiff_t k = 0; k < count; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    const Vec3 c = motion_.to_drum({x[i], y[i], z[i]});
-    centre0_[i] = c;
-    reach_[i] = radius[i] + skin_ + allowance_;
-    bvh_->candidates(c, radius[i], skin_ + allowance_, lists[i]);
-    max_rho = std::max(max_rho, std::hypot(c.x, c.y));
+  const auto count = static_cast<std::ptrdiff_t>(blocks);
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : max_rho)
+  for (std::ptrdiff_t b = 0; b < count; ++b) {
+    thread_local std::vector<std::uint32_t> found;
+    std::vector<std::uint32_t>& ids = block_ids_[static_cast<std::size_t>(b)];
+    ids.clear();
+    const std::size_t begin = static_cast<std::size_t>(b) * kBlock;
+    const std::size_t end = std::min(n, begin + kBlock);
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 c = motion_.to_drum({x[i], y[i], z[i]});
+      centre0_[i] = c;
+      reach_[i] = radius[i] + skin_ + allowance_;
+      bvh_->candidates(c, radius[i], skin_ + allowance_, found);
+      offset_[i + 1] = found.size();
+      ids.insert(ids.end(), found.begin(), found.end());
+      max_rho = std::max(max_rho, std::hypot(c.x, c.y));
+    }
   }
   max_rho_ = max_rho;
-  offset_.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i)
-    offset_[i + 1] = offset_[i] + lists[i].size();
+    offset_[i + 1] += offset_[i];
   ids_.resize(offset_.back());
-  for (std::size_t i = 0; i < n; ++i) {
-    std::copy(lists[i].begin(), lists[i].end(),
-              ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
+  for (std::size_t b = 0; b < blocks; ++b) {
+    std::copy(block_ids_[b].begin(), block_ids_[b].end(),
+              ids_.begin() + static_cast<std::ptrdiff_t>(offset_[b * kBlock]));
   }
   stale_.store(0, std::memory_order_relaxed);
 }
@@ -62,8 +74,9 @@ void MeshDrumWall::find_contacts(std::size_t i, const Vec3& centre, double radiu
   const Vec3 c = motion_.to_drum(centre);
   const std::size_t first = out.size();
   if (i < centre0_.size() && radius + norm(c - centre0_[i]) <= reach_[i]) {
-    sphere_mesh_contacts(*features_, ids_.data() + offset_[i], offset_[i + 1] - offset_[i], c,
-                         radius, out);
+    const std::size_t begin = offset_[i], end = offset_[i + 1];
+    if (begin == end) return;  // nothing within reach: most of the charge, most steps
+    sphere_mesh_contacts(*features_, ids_.data() + begin, end - begin, c, radius, out);
   } else {
     thread_local std::vector<std::uint32_t> direct;
     bvh_->candidates(c, radius, 0.0, direct);

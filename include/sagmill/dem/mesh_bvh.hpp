@@ -56,6 +56,11 @@ class MeshBvh {
   void candidates(const Vec3& centre, double radius, double skin,
                   std::vector<std::uint32_t>& out) const;
 
+  /// A lower bound of the distance from p to the mesh, from a coarse distance field built
+  /// with the tree (about 2^21 cells over the mesh's box; 0 outside it, at most 6 cells).
+  /// candidates() skips the tree walk when the bound exceeds radius + skin. Thread-safe.
+  double distance_lower_bound(const Vec3& p) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

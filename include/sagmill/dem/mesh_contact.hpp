@@ -99,6 +99,27 @@ class MeshFeatures {
   std::vector<std::uint64_t> corner_neighbours(std::size_t v) const;
   /// Absolute length tolerance used by the contact rule: 1e-9 × the mesh's size (m).
   double length_tolerance() const { return tol_; }
+  /// cos of the largest normal difference merged into one smooth-group contact:
+  /// cos(min(3 × smooth_angle, 1.5 rad)).
+  double merge_cos() const { return cos_merge_; }
+
+  /// A triangle's own plane, packed for the contact rule's first test (the signed distance
+  /// (c − point)·normal of a centre): `point` is the triangle's first corner and `normal`
+  /// its unit normal (TriangleMesh::normal), copied bit for bit. One 64-byte line each.
+  struct alignas(64) TrianglePlane {
+    Vec3 point;
+    Vec3 normal;
+  };
+  /// Planes of all triangles, indexed by triangle id.
+  const TrianglePlane* triangle_planes() const { return planes_.data(); }
+  /// A triangle's edge lines in its plane: unit inward normals `inward[k]` of edge k (corner
+  /// k → k+1) and offsets, so that (c·inward[k] − offset[k]) is the signed distance of c's
+  /// foot from the edge line, ≥ 0 inside. All zero for a degenerate triangle.
+  struct TriangleEdges {
+    Vec3 inward[3];
+    double offset[3];
+  };
+  const TriangleEdges* triangle_edges() const { return edges_.data(); }
 
  private:
   const TriangleMesh* mesh_;
@@ -108,6 +129,8 @@ class MeshFeatures {
   std::vector<std::uint64_t> vertex_group_;  // corners inside one group, else ~0
   std::vector<Vec3> plane_normal_;
   std::vector<Vec3> plane_point_;
+  std::vector<TrianglePlane> planes_;
+  std::vector<TriangleEdges> edges_;
   std::vector<std::uint64_t> edge_feature_;
   std::vector<std::array<std::uint64_t, 2>> crease_patches_;
   std::vector<std::uint64_t> vertex_feature_;
@@ -119,6 +142,7 @@ class MeshFeatures {
   std::size_t num_corners_ = 0;
   std::size_t num_groups_ = 0;
   double smooth_angle_ = 0.0;
+  double cos_merge_ = 1.0;
   double tol_ = 0.0;
 };
 

@@ -87,7 +87,8 @@ class MeshDrumWall : public Wall {
   std::vector<std::size_t> offset_;
   std::vector<std::uint32_t> ids_;
   std::vector<Vec3> centre0_;
-  std::vector<double> reach_;  // radius + skin + allowance
+  std::vector<double> reach_;                          // radius + skin + allowance
+  std::vector<std::vector<std::uint32_t>> block_ids_;  // rebuild scratch, one per block
   double skin_ = 0.0;
   double allowance_ = 0.0;
   double theta_at_rebuild_ = 0.0;
