@@ -318,4 +318,27 @@ void MeshBvh::candidates(const Vec3& centre, double radius, double skin,
             out.end());
 }
 
+void MeshBvh::filter_candidates(const Vec3& centre, double radius, double skin,
+                                const std::uint32_t* from, std::size_t n_from,
+                                std::vector<std::uint32_t>& out) const {
+  // The predicate of candidates(): exact box overlap with the query cube, then the exact
+  // point–triangle distance, with the same arithmetic.
+  out.clear();
+  const double reach = radius + skin;
+  Aabb box;
+  box.min = centre - Vec3{reach, reach, reach};
+  box.max = centre + Vec3{reach, reach, reach};
+  const Impl& m = *impl_;
+  const double reach2 = reach * reach;
+  for (std::size_t k = 0; k < n_from; ++k) {
+    const std::uint32_t t = from[k];
+    if (!m.boxes[t].overlaps(box)) continue;
+    const auto& tri = m.triangles[t];
+    const ClosestPoint cp = closest_point_on_triangle(centre, m.vertices[tri[0]],
+                                                      m.vertices[tri[1]], m.vertices[tri[2]]);
+    if (norm2(centre - cp.point) > reach2) continue;
+    out.push_back(t);
+  }
+}
+
 }  // namespace sagmill::dem

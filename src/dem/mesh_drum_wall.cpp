@@ -34,6 +34,9 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   centre0_.resize(n);
   reach_.resize(n);
   offset_.assign(n + 1, 0);
+  wide_.resize(n);
+  const double tol = features_->length_tolerance();
+  const double wide_skin = skin_ + allowance_ + 0.5 * skin_;
   // Candidates per block of spheres into the block's own (reused) buffer, then one prefix
   // sum and copy: no allocation per sphere.
   constexpr std::size_t kBlock = 256;
@@ -52,7 +55,18 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
       const Vec3 c = motion_.to_drum({x[i], y[i], z[i]});
       centre0_[i] = c;
       reach_[i] = radius[i] + skin_ + allowance_;
-      bvh_->candidates(c, radius[i], skin_ + allowance_, found);
+      // The cache: all triangles within radius + skin + allowance of c, taken from the wide
+      // ball when it holds that sphere (margin 4 tol for rounding), else from a new, wider
+      // BVH query that becomes the wide ball.
+      WideBall& wb = wide_[i];
+      const double need = radius[i] + (skin_ + allowance_);
+      if (!(norm(c - wb.centre) + need + 4.0 * tol <= wb.radius)) {
+        bvh_->candidates(c, radius[i], wide_skin, wb.ids);
+        wb.centre = c;
+        wb.radius = radius[i] + wide_skin;
+      }
+      bvh_->filter_candidates(c, radius[i], skin_ + allowance_, wb.ids.data(), wb.ids.size(),
+                              found);
       offset_[i + 1] = found.size();
       ids.insert(ids.end(), found.begin(), found.end());
       max_rho = std::max(max_rho, std::hypot(c.x, c.y));

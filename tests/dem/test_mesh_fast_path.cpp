@@ -359,6 +359,38 @@ TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
   }
   EXPECT_EQ(w.stale_queries(), 0u);
   EXPECT_GT(contacts, 1000u);
+
+  // Later rebuilds: the drum has turned and the spheres moved by 0 … 1.5 skins in random
+  // directions (some reuse the wide candidate balls of the first rebuild, some query
+  // afresh). The cache must still equal the BVH's candidates, sphere by sphere.
+  for (int round = 0; round < 3; ++round) {
+    const double t = 0.01 * (round + 1);
+    w.set_time(t);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double step = 1.5 * skin * u(rng) * u(rng);
+      Vec3 dir{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+      dir = dir / norm(dir);
+      x[i] += step * dir.x;
+      y[i] += step * dir.y;
+      z[i] += step * dir.z;
+    }
+    w.rebuild(n, x.data(), y.data(), z.data(), r.data(), skin);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 c{x[i], y[i], z[i]};
+      bvh.candidates(w.motion().to_drum(c), r[i], 2.0 * skin, cand);
+      ASSERT_EQ(w.cached_candidates(i), cand) << "round " << round << " sphere " << i;
+      got.clear();
+      w.find_contacts(i, c, r[i], got);
+      std::vector<WallContact> want = reference_contacts(f, w.motion().to_drum(c), r[i]);
+      for (WallContact& k : want) {
+        k.point = w.motion().to_world(k.point);
+        k.normal = w.motion().to_world(k.normal);
+      }
+      expect_identical(got, want,
+                       "round " + std::to_string(round) + " sphere " + std::to_string(i));
+    }
+  }
+  EXPECT_EQ(w.stale_queries(), 0u);
 }
 
 TEST(MeshFastPath, DistanceFieldNeverExceedsTheExactDistance) {

@@ -89,6 +89,17 @@ class MeshDrumWall : public Wall {
   std::vector<Vec3> centre0_;
   std::vector<double> reach_;                          // radius + skin + allowance
   std::vector<std::vector<std::uint32_t>> block_ids_;  // rebuild scratch, one per block
+  // Rebuild accelerator, one per sphere index: `ids` are all triangles within `radius` of
+  // `centre` (drum frame), from a query half a skin wider than the cache. While a sphere's
+  // new cache ball lies inside it, rebuild() filters these ids instead of walking the BVH.
+  // A purely geometric fact about this wall's own mesh, so nothing a checkpoint restores
+  // into the cache (nor a reordering of the spheres) can make it wrong.
+  struct WideBall {
+    Vec3 centre;
+    double radius = 0.0;
+    std::vector<std::uint32_t> ids;
+  };
+  std::vector<WideBall> wide_;
   double skin_ = 0.0;
   double allowance_ = 0.0;
   double theta_at_rebuild_ = 0.0;
