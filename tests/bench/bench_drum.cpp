@@ -6,10 +6,18 @@
 // The charge is filled (packing), settled and turned for `SAGMILL_BENCH_SPINUP_S` (default
 // 4 s) once, then copied for each run. Options before the benchmark flags:
 //   --export_stl=FILE   write the default drum mesh as ASCII STL (for LIGGGHTS) and exit
+//   --save_state=FILE   fill and spin up as above, write a checkpoint and exit
+//   --run_state=FILE [--steps=N]  restore that checkpoint, run N steps (default 300) on
+//                       OMP_NUM_THREADS threads, print the rate and a hash of the final
+//                       positions and velocities, and exit: a fixed, repeatable piece of
+//                       steady rotation for `valgrind --tool=callgrind` (instruction counts
+//                       are steady on a loaded machine) and for comparing two builds (the
+//                       same hash means the same trajectory, bit for bit)
 //   build/tests/bench/bench_drum --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -19,6 +27,7 @@
 #include "sagmill/dem/mesh_drum_wall.hpp"
 #include "sagmill/dem/mesh_io.hpp"
 #include "sagmill/dem/mill.hpp"
+#include "sagmill/io/checkpoint_file.hpp"
 
 namespace {
 
@@ -95,9 +104,49 @@ void BM_DrumStep(benchmark::State& state) {
 }
 BENCHMARK(BM_DrumStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5.0);
 
+int run_state(const std::string& path, std::uint64_t steps) {
+  Mill m(drum_spec());
+  m.restore_state(sagmill::io::CheckpointFile::read(path));
+  const auto t0 = std::chrono::steady_clock::now();
+  m.advance(steps);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const ParticleData& p = m.simulation().particles();
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the bits of x, y, z, vx, vy, vz
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (double v : {p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i]}) {
+      std::uint64_t b;
+      std::memcpy(&b, &v, sizeof b);
+      h = (h ^ b) * 1099511628211ull;
+    }
+  }
+  std::printf(
+      "%llu steps in %.3f s on %d threads: %.3g particle-steps/s; power %.6f kW; "
+      "stale %zu; state hash %016llx\n",
+      static_cast<unsigned long long>(steps), s, omp_get_max_threads(),
+      static_cast<double>(steps * p.size()) / s, 1e-3 * m.drum_power_w(), m.stale_queries(),
+      static_cast<unsigned long long>(h));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::string run_path;
+  std::uint64_t steps = 300;
+  for (int k = 1; k < argc; ++k) {
+    if (std::strncmp(argv[k], "--save_state=", 13) == 0) {
+      sagmill::io::CheckpointFile f;
+      steady_mill().save_state(f);
+      f.write(argv[k] + 13);
+      std::printf("wrote %s\n", argv[k] + 13);
+      return 0;
+    }
+    if (std::strncmp(argv[k], "--run_state=", 12) == 0) run_path = argv[k] + 12;
+    if (std::strncmp(argv[k], "--steps=", 8) == 0) {
+      steps = static_cast<std::uint64_t>(std::strtoull(argv[k] + 8, nullptr, 10));
+    }
+  }
+  if (!run_path.empty()) return run_state(run_path, steps);
   for (int k = 1; k < argc; ++k) {
     if (std::strncmp(argv[k], "--export_stl=", 13) == 0) {
       const std::string path = argv[k] + 13;
