@@ -120,6 +120,12 @@ MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_r
     }
   }
 
+  // Largest difference between a triangle's own normal and its patch's (≤ ~ the coplanar
+  // tolerance): the lateral test of sphere_mesh_contacts() allows for it.
+  for (std::size_t t = 0; t < nt; ++t) {
+    patch_deviation_ = std::max(patch_deviation_, norm(mesh.normal(t) - plane_normal_[t]));
+  }
+
   // 2. Edges: inside a patch, or on the crease line between two patches (one id per
   //    patch pair), or on a boundary / non-manifold edge.
   edge_feature_.assign(ne, 0);
@@ -374,22 +380,27 @@ void sphere_mesh_contacts(const MeshFeatures& features, const std::uint32_t* can
   std::vector<Candidate>* found_ptr = nullptr;
   const double tol = features.length_tolerance();
   const double reach2 = (radius + tol) * (radius + tol);
+  // A flat-edge patch contact needs the foot within tol of the triangle measured across the
+  // patch's normal, which may differ from the triangle's by patch_deviation (δ): that
+  // contact has out ≤ tol + 2 (r + 2 tol) δ, so only a larger `out` may reject.
+  const double lateral_min = 2.0 * tol + 2.0 * (radius + 2.0 * tol) * features.patch_deviation();
   for (std::size_t i = 0; i < n_candidates; ++i) {
     const std::uint32_t t = candidates[i];
     const MeshFeatures::TrianglePlane& pl = planes[t];
     const double s_tri = dot(centre - pl.point, pl.normal);
     if (s_tri >= radius || s_tri <= -radius) continue;
     // Lateral test: the centre's foot on the plane lies `out` beyond an edge line of the
-    // triangle, so the sphere is at least √(s² + out²) from it. Beyond r + tol no rule can
-    // accept the triangle (a face or flat-edge contact needs the foot within tol of the
-    // triangle; an edge or vertex contact a distance below r), so it is skipped before the
-    // exact closest point. Rounding here is ~1e-16 m, far below tol (1e-9 × mesh size).
+    // triangle, so the sphere is at least √(s² + out²) from it. Beyond r + tol, and with
+    // out above lateral_min, no rule can accept the triangle (a face contact needs out = 0,
+    // a flat-edge or flat-vertex contact out ≤ lateral_min, an edge or vertex contact a
+    // distance below r), so it is skipped before the exact closest point. Rounding here is
+    // ~1e-16 m, far below tol (1e-9 × mesh size).
     const MeshFeatures::TriangleEdges& ed = edges[t];
     const double e0 = dot(centre, ed.inward[0]) - ed.offset[0];
     const double e1 = dot(centre, ed.inward[1]) - ed.offset[1];
     const double e2 = dot(centre, ed.inward[2]) - ed.offset[2];
     const double out_by = std::max({0.0, -e0, -e1, -e2});
-    if (s_tri * s_tri + out_by * out_by > reach2) continue;
+    if (out_by > lateral_min && s_tri * s_tri + out_by * out_by > reach2) continue;
     if (found_ptr == nullptr) {
       thread_local std::vector<Candidate> found_tls;
       found_ptr = &found_tls;

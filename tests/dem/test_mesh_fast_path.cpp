@@ -298,6 +298,16 @@ TEST(MeshFastPath, SmallDrumAndTiltedGridsEqualTheReference) {
     p += u(rng) * n;
   const TriangleMesh wavy(std::move(v), grid.triangles(), "wavy grid");
   EXPECT_GT(compare_on(wavy, near_surface(wavy, 3000, 9, 2.0), "nearly coplanar grid"), 1000u);
+  // One patch whose triangles are not exactly in its plane: vertices 1e-10 m off it
+  // (within the patch tolerance, 1e-9 × size), so their own normals differ from the patch's.
+  std::vector<Vec3> v2 = grid.vertices();
+  for (Vec3& p : v2)
+    p += 0.01 * u(rng) * n;
+  const TriangleMesh rough(std::move(v2), grid.triangles(), "rough grid");
+  const MeshFeatures rough_features(rough);
+  EXPECT_EQ(rough_features.num_patches(), 1u);
+  EXPECT_GT(rough_features.patch_deviation(), 0.0);
+  EXPECT_GT(compare_on(rough, near_surface(rough, 3000, 10, 2.0), "one rough patch"), 1000u);
   EXPECT_GT(
       compare_on(tm::tetrahedron(), near_surface(tm::tetrahedron(), 2000, 4, 3.0), "tetrahedron"),
       500u);

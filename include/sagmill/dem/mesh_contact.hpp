@@ -102,6 +102,9 @@ class MeshFeatures {
   /// cos of the largest normal difference merged into one smooth-group contact:
   /// cos(min(3 × smooth_angle, 1.5 rad)).
   double merge_cos() const { return cos_merge_; }
+  /// Largest |n_t − n_patch| over the triangles (0 for exactly planar patches; of the order
+  /// of the coplanar tolerance otherwise).
+  double patch_deviation() const { return patch_deviation_; }
 
   /// A triangle's own plane, packed for the contact rule's first test (the signed distance
   /// (c − point)·normal of a centre): `point` is the triangle's first corner and `normal`
@@ -143,6 +146,7 @@ class MeshFeatures {
   std::size_t num_groups_ = 0;
   double smooth_angle_ = 0.0;
   double cos_merge_ = 1.0;
+  double patch_deviation_ = 0.0;
   double tol_ = 0.0;
 };
 
