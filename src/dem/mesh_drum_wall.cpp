@@ -102,6 +102,17 @@ void MeshDrumWall::find_contacts(std::size_t i, const Vec3& centre, double radiu
     w.point = motion_.to_world(w.point);
     w.normal = motion_.to_world(w.normal);
     w.wall_velocity = motion_.wall_velocity(w.point);
+    w.wall_angular_velocity = {0.0, 0.0, motion_.omega()};
+  }
+}
+
+void MeshDrumWall::mark_reachable(std::size_t n, const double*, const double*, const double*,
+                                  const double*, double, std::uint8_t* reach) const {
+  // Called right after rebuild() with the same centres; a sphere the cache has not seen
+  // (never the case through the engine) is marked, so its find_contacts falls back to the
+  // BVH.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i + 1 >= offset_.size() || offset_[i + 1] > offset_[i]) reach[i] = 1;
   }
 }
 
@@ -113,7 +124,10 @@ std::vector<std::uint32_t> MeshDrumWall::cached_candidates(std::size_t i) const 
 
 bool MeshDrumWall::needs_rebuild() const {
   if (centre0_.empty()) return false;
-  return std::abs(motion_.angle() - theta_at_rebuild_) * max_rho_ > 0.5 * skin_ + allowance_;
+  // A sphere may sit skin/2 further out than any cached centre by now: |Δθ| times that
+  // radius bounds how far the rotation alone moved it in the drum frame.
+  return std::abs(motion_.angle() - theta_at_rebuild_) * (max_rho_ + 0.5 * skin_) >
+         0.5 * skin_ + allowance_;
 }
 
 }  // namespace sagmill::dem

@@ -89,6 +89,7 @@ TEST(MeshDrumWall, RestingOnTheShellGivesTheShellContactAndWallVelocity) {
   const Vec3& q = out[0].point;
   EXPECT_EQ(out[0].wall_velocity, (Vec3{-1.5 * q.y, 1.5 * q.x, 0.0}));
   EXPECT_NEAR(norm(out[0].wall_velocity), 1.5 * apothem, 1e-12);
+  EXPECT_EQ(out[0].wall_angular_velocity, (Vec3{0.0, 0.0, 1.5}));  // for rolling resistance
   EXPECT_EQ(w.stale_queries(), 1u);
 }
 
@@ -131,6 +132,62 @@ TEST(MeshDrumWall, CacheStaysExactWhileTheDrumTurnsAndFallsBackWhenItTurnsTooFar
   w.rebuild(n, ch.x.data(), ch.y.data(), ch.z.data(), ch.r.data(), skin);
   EXPECT_EQ(w.stale_queries(), 0u);
   EXPECT_FALSE(w.needs_rebuild());
+}
+
+// The engine skips find_contacts for spheres mark_reachable leaves unmarked. That is only
+// right if none of them can touch the mesh before the next rebuild: move every sphere by
+// up to skin/2 and turn the drum as far as needs_rebuild() allows; no unmarked sphere may
+// touch any triangle (checked against all triangles), and the marked ones are exactly
+// those whose cache holds a triangle.
+TEST(MeshDrumWall, UnmarkedSpheresCannotTouchTheMeshBeforeTheNextRebuild) {
+  const double omega = 1.6;
+  MeshDrumWall w(generate_drum_mesh(DrumParameters{}),
+                 RotatingFrame(OmegaSchedule::constant(omega)), 0);
+  Charge ch = near_shell(1500, 9);
+  // Some spheres well inside the charge too (nothing within reach).
+  for (int k = 0; k < 300; ++k) {
+    ch.x.push_back(0.01 * k - 1.5);
+    ch.y.push_back(-1.0);
+    ch.z.push_back(2.0);
+    ch.r.push_back(0.0375);
+  }
+  const std::size_t n = ch.x.size();
+  const double skin = 0.02;
+  w.set_time(0.0);
+  w.rebuild(n, ch.x.data(), ch.y.data(), ch.z.data(), ch.r.data(), skin);
+  std::vector<std::uint8_t> reach(n, 0);
+  w.mark_reachable(n, ch.x.data(), ch.y.data(), ch.z.data(), ch.r.data(), skin, reach.data());
+  std::size_t unmarked = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(reach[i] != 0, !w.cached_candidates(i).empty()) << "sphere " << i;
+    unmarked += reach[i] == 0 ? 1 : 0;
+  }
+  ASSERT_GT(unmarked, 300u);
+  ASSERT_LT(unmarked, n);
+  // The furthest the drum may turn before needs_rebuild(): find it in small steps.
+  double t = 0.0;
+  while (!w.needs_rebuild() && t < 1.0) {
+    t += 1e-4;
+    w.set_time(t);
+  }
+  ASSERT_GT(t, 1e-3);
+  w.set_time(t - 1e-4);  // the last pose before the rebuild is due
+  ASSERT_FALSE(w.needs_rebuild());
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (reach[i] != 0) continue;
+    for (int trial = 0; trial < 4; ++trial) {
+      // Moved by skin/2 in a random direction (the engine's largest move between builds).
+      Vec3 d{g(rng), g(rng), g(rng)};
+      d = d * (0.5 * skin / norm(d));
+      const Vec3 c{ch.x[i] + d.x, ch.y[i] + d.y, ch.z[i] + d.z};
+      EXPECT_TRUE(reference(w, c, ch.r[i]).empty()) << "unmarked sphere " << i << " touches";
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000u);
 }
 
 TEST(MeshDrumWall, ConcurrentFindContactsEqualsSerial) {

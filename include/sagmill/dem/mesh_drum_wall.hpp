@@ -71,9 +71,15 @@ class MeshDrumWall : public Wall {
   std::vector<std::uint32_t> cached_candidates(std::size_t i) const;
   /// find_contacts calls since the last rebuild that could not use the cache.
   std::size_t stale_queries() const { return stale_.load(std::memory_order_relaxed); }
-  /// True when the drum has turned so far since the last rebuild that a sphere at the
-  /// largest cached distance from the axis may have left its cache reach (rotation alone).
-  bool needs_rebuild() const;
+  /// True when the drum has turned so far since the last rebuild that a sphere (at most
+  /// skin/2 beyond the largest cached distance from the axis) may have left its cache reach.
+  /// The engine checks it every step and rebuilds, so every cache stays valid.
+  bool needs_rebuild() const override;
+  /// Marks the spheres whose cache holds a triangle: with the engine's rebuild rule and
+  /// needs_rebuild() every other sphere's cache stays valid and empty until the next
+  /// rebuild, so it cannot touch the mesh and the engine need not ask.
+  void mark_reachable(std::size_t n, const double* x, const double* y, const double* z,
+                      const double* radius, double skin, std::uint8_t* reach) const override;
 
  private:
   std::unique_ptr<TriangleMesh> mesh_;  // stable address for features_
