@@ -517,7 +517,6 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
     const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
     const std::uint64_t* wall_reach = wall_reach_.data();
     std::uint32_t* wall_count = wall_count_.data();
-    const double *radius = p_.radius.data(), *mass = p_.mass.data(), *inertia = p_.inertia.data();
     double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
     double *vx = p_.vx.data(), *vy = p_.vy.data(), *vz = p_.vz.data();
     double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
@@ -539,14 +538,18 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
       } else {
         wall_count[i] = 0;
       }
-      const double ri = radius[i], mi = mass[i], ii = inertia[i];
+      // The state comes from the packed copies (the same values as the SoA arrays, two
+      // cache-line streams instead of twelve: at 1e5+ particles the prefetcher cannot
+      // follow that many), is updated in registers and stored once.
+      const KernelPos pk = kpos[i];
+      const KernelDyn dk = kdyn[i];
+      const double ri = pk.r, mi = dk.m, ii = dk.inertia;
       f += g * mi;
       fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
       tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
-      // The state is updated in registers and stored once.
       const double a = half_kick / mi, b = half_kick / ii;
-      const Vec3 xi{x[i], y[i], z[i]};
-      Vec3 v{vx[i], vy[i], vz[i]}, w{wx[i], wy[i], wz[i]};
+      const Vec3 xi{pk.x, pk.y, pk.z};
+      Vec3 v{dk.vx, dk.vy, dk.vz}, w{dk.wx, dk.wy, dk.wz};
       if (half_kick > 0.0) {
         v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
         w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
