@@ -163,6 +163,7 @@ void Simulation::initialize() {
 }
 
 void Simulation::rebuild(bool reorder) {
+  sync_soa();
   nl_.build(p_, skin_, reorder, order_);
   if (!order_.empty()) {
     const std::size_t n = p_.size();
@@ -274,6 +275,7 @@ void Simulation::step(std::uint64_t n) {
 }
 
 void Simulation::compute_forces(double dt_history, double kick, bool drift) {
+  const bool lazy = drift && !hook_;
   const std::size_t chunks = chunk_count(p_.size());
   faults_.assign(chunks, Fault{});
   chunk_contacts_.assign(chunks, 0);
@@ -292,21 +294,37 @@ void Simulation::compute_forces(double dt_history, double kick, bool drift) {
     case RollingKind::none:
       pair_forces<RollingKind::none>(dt_history);
       check_faults();
-      gather_forces<RollingKind::none>(dt_history, kick, drift);
+      gather_forces<RollingKind::none>(dt_history, kick, drift, lazy);
       break;
     case RollingKind::cdt:
       pair_forces<RollingKind::cdt>(dt_history);
       check_faults();
-      gather_forces<RollingKind::cdt>(dt_history, kick, drift);
+      gather_forces<RollingKind::cdt>(dt_history, kick, drift, lazy);
       break;
     case RollingKind::epsd:
       pair_forces<RollingKind::epsd>(dt_history);
       check_faults();
-      gather_forces<RollingKind::epsd>(dt_history, kick, drift);
+      gather_forces<RollingKind::epsd>(dt_history, kick, drift, lazy);
       break;
   }
   finish_wall_entries();
+  soa_stale_ = lazy;  // a full pass stored everything
   check_faults();
+}
+
+void Simulation::sync_soa() {
+  if (!soa_stale_) return;
+  const auto n = static_cast<long>(p_.size());
+#pragma omp parallel for schedule(static) if (n >= detail::kParallelMin)
+  for (long q = 0; q < n; ++q) {
+    const auto i = static_cast<std::size_t>(q);
+    const KernelPos& pk = kpos_[i];
+    const KernelDyn& dk = kdyn_[i];
+    p_.x[i] = pk.x, p_.y[i] = pk.y, p_.z[i] = pk.z;
+    p_.vx[i] = dk.vx, p_.vy[i] = dk.vy, p_.vz[i] = dk.vz;
+    p_.wx[i] = dk.wx, p_.wy[i] = dk.wy, p_.wz[i] = dk.wz;
+  }
+  soa_stale_ = false;
 }
 
 void Simulation::check_faults() {
@@ -315,13 +333,18 @@ void Simulation::check_faults() {
     pair_contacts_ += c;
   for (const auto& f : faults_) {
     // The first chunk's fault: the lowest particle index, whatever the thread count.
-    if (!f.what.empty()) throw SimulationError(f.what);
+    if (!f.what.empty()) {
+      sync_soa();  // whoever catches this may look at (or save) the state
+      throw SimulationError(f.what);
+    }
   }
 }
 
 std::string Simulation::where_when(std::size_t i) const {
-  return "particle id " + std::to_string(p_.id[i]) + " at " + fmt(p_.position(i)) + " m, time " +
-         fmt(time_) + " s (step " + std::to_string(step_) + ")";
+  // The packed copy is current inside a step, when the SoA arrays may not be.
+  const Vec3 at = i < kpos_.size() ? Vec3{kpos_[i].x, kpos_[i].y, kpos_[i].z} : p_.position(i);
+  return "particle id " + std::to_string(p_.id[i]) + " at " + fmt(at) + " m, time " + fmt(time_) +
+         " s (step " + std::to_string(step_) + ")";
 }
 
 std::string Simulation::overlap_fault(std::size_t i, const std::string& other, double overlap,
@@ -443,9 +466,11 @@ template <RollingKind kRolling>
   const std::uint64_t reach = wall_reach_[i];
   const std::size_t nwalls = walls_.size();
   std::vector<WallEntry>& out = wall_chunk_out_[chunk];
-  const Vec3 xi = p_.position(i);
-  const double ri = p_.radius[i], mi = p_.mass[i];
-  const Vec3 vi = p_.velocity(i), wi = p_.angular_velocity(i);
+  const KernelPos& pk = kpos_[i];
+  const KernelDyn& dk = kdyn_[i];
+  const Vec3 xi{pk.x, pk.y, pk.z};
+  const double ri = pk.r, mi = dk.m;
+  const Vec3 vi{dk.vx, dk.vy, dk.vz}, wi{dk.wx, dk.wy, dk.wz};
   const PairCoefficients* row =
       model_.table() + static_cast<std::size_t>(p_.material[i]) * model_.material_count();
   const double max_ov = settings_.max_overlap_fraction;
@@ -504,7 +529,7 @@ template <RollingKind kRolling>
 }
 
 template <RollingKind kRolling>
-void Simulation::gather_forces(double dt, double kick, bool drift) {
+void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
   const bool many_walls = walls_.size() > 64;
   for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     // Locals, not captured references, for the same reason as in pair_forces; the rare
@@ -512,6 +537,10 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
     const Vec3 g = settings_.gravity;
     const double step = dt_, half_kick = kick;
     const bool drift_too = drift;
+    // Between the steps of one step(n) call nothing reads the SoA state or the total
+    // forces unless a hook is set: skip those stores (120 bytes per particle-step of memory
+    // traffic); sync_soa() restores them before a rebuild, and the last step stores all.
+    const bool store = !lazy;
     const std::uint32_t* poff = nl_.partner_offsets.data();
     const PairReaction* reaction = nl_.reaction.data();
     const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
@@ -545,8 +574,10 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
       const KernelDyn dk = kdyn[i];
       const double ri = pk.r, mi = dk.m, ii = dk.inertia;
       f += g * mi;
-      fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
-      tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
+      if (store) {
+        fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+        tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
+      }
       const double a = half_kick / mi, b = half_kick / ii;
       const Vec3 xi{pk.x, pk.y, pk.z};
       Vec3 v{dk.vx, dk.vy, dk.vz}, w{dk.wx, dk.wy, dk.wz};
@@ -559,13 +590,14 @@ void Simulation::gather_forces(double dt, double kick, bool drift) {
         v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
         w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
         const Vec3 xn{xi.x + step * v.x, xi.y + step * v.y, xi.z + step * v.z};
-        x[i] = xn.x, y[i] = xn.y, z[i] = xn.z;
+        if (store) x[i] = xn.x, y[i] = xn.y, z[i] = xn.z;
         kpos[i] = {xn.x, xn.y, xn.z, ri};
         kdyn[i] = {v.x, v.y, v.z, mi, w.x, w.y, w.z, ii};
         const double dx = xn.x - x0[i], dy = xn.y - y0[i], dz = xn.z - z0[i];
         moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
       }
-      if (half_kick > 0.0 || drift_too) {
+      if (store) {
+        if (!drift_too) x[i] = xi.x, y[i] = xi.y, z[i] = xi.z;  // stale after lazy steps
         vx[i] = v.x, vy[i] = v.y, vz[i] = v.z;
         wx[i] = w.x, wy[i] = w.y, wz[i] = w.z;
       }

@@ -202,11 +202,13 @@ class Simulation {
   void check_wall_materials() const;  // simulation_checkpoint.cpp
   void rebuild(bool reorder);
   void update_wall_reach();
+  // Copies the packed state back into the SoA arrays after steps that skipped it.
+  void sync_soa();
   void compute_forces(double dt_history, double kick, bool drift);
   template <RollingKind kRolling>
   void pair_forces(double dt_history);
   template <RollingKind kRolling>
-  void gather_forces(double dt_history, double kick, bool drift);
+  void gather_forces(double dt_history, double kick, bool drift, bool lazy);
   template <RollingKind kRolling>
   void wall_forces(std::size_t chunk, std::size_t i, double dt_history, Scratch& sc, Vec3& f,
                    Vec3& t);
@@ -248,6 +250,7 @@ class Simulation {
   std::vector<double> chunk_moved2_;  // per chunk: largest squared move since the build
 
   bool initialized_ = false;
+  bool soa_stale_ = false;  // x, v, w of p_ behind kpos_/kdyn_ (inside a step(n) call)
   bool rebuild_requested_ = false;
   double dt_ = 0.0;
   double rayleigh_time_ = 0.0;
