@@ -33,6 +33,20 @@ void for_each_chunk(std::size_t n, F&& f) {
   }
 }
 
+/// As for_each_chunk, but threads take chunks one at a time as they finish: for passes
+/// whose cost per chunk varies (the gather, where wall contacts cluster at the shell) and
+/// whose writes stay inside the chunk, so that no two threads share cache lines.
+template <class F>
+void for_each_chunk_balanced(std::size_t n, F&& f) {
+  const auto chunks = static_cast<long>(chunk_count(n));
+#pragma omp parallel for schedule(dynamic, 1) if (static_cast <long>(n) >= kParallelMin)
+  for (long c = 0; c < chunks; ++c) {
+    const std::size_t begin = static_cast<std::size_t>(c) * kChunk;
+    const std::size_t end = begin + kChunk < n ? begin + kChunk : n;
+    f(static_cast<std::size_t>(c), begin, end);
+  }
+}
+
 /// Σ term(i) over [0, n) in a fixed association: per-chunk partial sums added in chunk
 /// order. Same bits for any thread count.
 template <class F>

@@ -17,6 +17,7 @@ namespace sagmill::dem {
 using detail::chunk_count;
 using detail::deterministic_sum;
 using detail::for_each_chunk;
+using detail::for_each_chunk_balanced;
 
 struct Simulation::Scratch {
   std::vector<WallContact> contacts;
@@ -531,7 +532,7 @@ template <RollingKind kRolling>
 template <RollingKind kRolling>
 void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
   const bool many_walls = walls_.size() > 64;
-  for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+  for_each_chunk_balanced(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     // Locals, not captured references, for the same reason as in pair_forces; the rare
     // wall contacts live in wall_forces so that this loop keeps its registers.
     const Vec3 g = settings_.gravity;
