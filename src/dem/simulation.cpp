@@ -335,7 +335,8 @@ std::string Simulation::overlap_fault(std::size_t i, const std::string& other, d
 
 template <RollingKind kRolling>
 void Simulation::pair_forces(double dt) {
-  for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+  // dt by value: captured by reference it was reloaded through two pointers per contact.
+  for_each_chunk(p_.size(), [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
     // Everything the loop reads is a local of the chunk: through the lambda's captured
     // references the compiler must reload each pointer after every store (the byte-wide
     // `touching` store may alias anything), which cost ~15 % of the pair pass.
@@ -361,9 +362,11 @@ void Simulation::pair_forces(double dt) {
     const bool periodic = pz.enabled;
     std::size_t contacts = 0;
     for (std::size_t i = begin; i < end; ++i) {
-      const KernelPos pi = pos[i];
-      const KernelDyn di = dyn[i];
-      const Vec3 xi{pi.x, pi.y, pi.z}, vi{di.vx, di.vy, di.vz}, wi{di.wx, di.wy, di.wz};
+      // i's state is read where it is used (memory operands, from L1) instead of being
+      // copied into locals live across the partner loop: with 16 XMM registers those copies
+      // were spilled to the stack and reloaded per contact anyway.
+      const KernelPos& pi = pos[i];
+      const KernelDyn& di = dyn[i];
       const double ri = pi.r, mi = di.m;
       const PairCoefficients* row = table + static_cast<std::size_t>(mat[i]) * nm;
       Vec3 f{}, t{};
@@ -378,7 +381,7 @@ void Simulation::pair_forces(double dt) {
         }
         const std::uint32_t j = nbr[s];
         const KernelPos& pj = pos[j];
-        Vec3 d{xi.x - pj.x, xi.y - pj.y, xi.z - pj.z};
+        Vec3 d{pi.x - pj.x, pi.y - pj.y, pi.z - pj.z};
         if (periodic) d.z = pz.image(d.z);
         const double rj = pj.r;
         const double cut = ri + rj;
@@ -407,8 +410,8 @@ void Simulation::pair_forces(double dt) {
                                               k.overlap, std::min(ri, rj));
         }
         const double ci = ri - 0.5 * k.overlap, cj = rj - 0.5 * k.overlap;
-        const Vec3 wj{dj.wx, dj.wy, dj.wz};
-        k.v_rel = vi - Vec3{dj.vx, dj.vy, dj.vz};
+        const Vec3 wi{di.wx, di.wy, di.wz}, wj{dj.wx, dj.wy, dj.wz};
+        k.v_rel = Vec3{di.vx - dj.vx, di.vy - dj.vy, di.vz - dj.vz};
         k.arm_omega = wi * ci + wj * cj;
         k.omega_rel = wi - wj;
         k.r_eff = ri * rj * (msum * inv_cm);

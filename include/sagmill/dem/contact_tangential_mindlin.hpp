@@ -36,7 +36,8 @@ struct MindlinTangential {
                     double fn_abs) {
     spring += v_t * dt;
     const Vec3 damping = v_t * gamma_t;
-    Vec3 ft = -(spring * k_t + damping);
+    // -(S ξ + γ v_t) written as (-S) ξ - γ v_t: the same value, without three negations.
+    Vec3 ft = spring * (-k_t) - damping;
     const double limit = mu * fn_abs;
     const double ft2 = norm2(ft);
     if (ft2 > limit * limit) {
