@@ -72,20 +72,6 @@ inline ContactForces evaluate_contact(const PairCoefficients& c, const ContactKi
   ContactForces out;
   out.force = k.n * fn;
 
-  if (c.mu_s > 0.0) {
-    const Vec3 v_c = k.v_rel - cross(k.arm_omega, k.n);
-    const Vec3 v_t = v_c - k.n * dot(v_c, k.n);
-    Vec3 spring{shear[0], shear[1], shear[2]};
-    MindlinTangential::rotate_into_plane(spring, k.n);
-    const double kt = MindlinTangential::stiffness(c.g_star, root);
-    out.tangential = MindlinTangential::force(spring, v_t, dt, kt, gamma_n * c.tangent_damp_ratio,
-                                              c.mu_s, std::fabs(fn));
-    out.force += out.tangential;
-    shear[0] = spring.x;
-    shear[1] = spring.y;
-    shear[2] = spring.z;
-  }
-
   if constexpr (kRolling != RollingKind::none) {
     const Vec3 w = k.omega_rel - k.n * dot(k.omega_rel, k.n);
     if constexpr (kRolling == RollingKind::cdt) {
@@ -104,6 +90,20 @@ inline ContactForces evaluate_contact(const PairCoefficients& c, const ContactKi
   } else {
     (void)roll;
   }
+  if (c.mu_s > 0.0) {
+    const Vec3 v_c = k.v_rel - cross(k.arm_omega, k.n);
+    const Vec3 v_t = v_c - k.n * dot(v_c, k.n);
+    Vec3 spring{shear[0], shear[1], shear[2]};
+    MindlinTangential::rotate_into_plane(spring, k.n);
+    const double kt = MindlinTangential::stiffness(c.g_star, root);
+    out.tangential = MindlinTangential::force(spring, v_t, dt, kt, gamma_n * c.tangent_damp_ratio,
+                                              c.mu_s, std::fabs(fn));
+    out.force += out.tangential;
+    shear[0] = spring.x;
+    shear[1] = spring.y;
+    shear[2] = spring.z;
+  }
+
   return out;
 }
 
