@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "pair_kernel.hpp"
 #include "parallel.hpp"
 #include "sagmill/dem/time_step.hpp"
 #include "sagmill/io/config.hpp"
@@ -16,7 +17,16 @@ namespace sagmill::dem {
 
 using detail::chunk_count;
 using detail::deterministic_sum;
+using detail::evaluate_contact_lanes;
 using detail::for_each_chunk;
+using detail::kTouchBlock;
+using detail::lanes;
+using detail::PairCoefficientLanes;
+using detail::PairForceLanes;
+using detail::PairKinematicsLanes;
+using detail::PairTouch;
+using detail::v2d;
+using detail::V3;
 
 struct Simulation::Scratch {
   std::vector<WallContact> contacts;
@@ -361,30 +371,39 @@ void Simulation::pair_forces(double dt) {
     const PeriodicZ pz = settings_.periodic_z;  // minimum image in z (off: one predicted branch)
     const bool periodic = pz.enabled;
     std::size_t contacts = 0;
+    // Each particle's force and torque are summed in memory, contact by contact in slot
+    // order (the order a register sum would take), so that the contacts of different
+    // particles can share the force pass's two lanes.
     for (std::size_t i = begin; i < end; ++i) {
-      // i's state is read where it is used (memory operands, from L1) instead of being
-      // copied into locals live across the partner loop: with 16 XMM registers those copies
-      // were spilled to the stack and reloaded per contact anyway.
-      const KernelPos& pi = pos[i];
-      const KernelDyn& di = dyn[i];
-      const double ri = pi.r, mi = di.m;
-      const PairCoefficients* row = table + static_cast<std::size_t>(mat[i]) * nm;
-      Vec3 f{}, t{};
-      for (std::uint32_t s = off[i]; s < off[i + 1]; ++s) {
+      fx[i] = fy[i] = fz[i] = 0.0;
+      tx[i] = ty[i] = tz[i] = 0.0;
+    }
+    // The chunk's slots alternate between two passes: the geometry pass finds up to
+    // kTouchBlock touching pairs (and clears the history of those that stopped touching),
+    // the force pass evaluates the contact law on that compact list, two pairs at a time.
+    const std::uint32_t s_stop = off[end];
+    std::uint32_t s = off[begin];
+    std::size_t i = begin;  // owner of slot s
+    while (s < s_stop) {
+      PairTouch touch[kTouchBlock];
+      std::uint32_t n_touch = 0;
+      for (; s < s_stop && n_touch < kTouchBlock; ++s) {
+        while (s >= off[i + 1])
+          ++i;
         // Partners of particles a few slots ahead are not in cache yet at 1e5+ particles:
-        // fetch them while this contact is being computed.
+        // fetch them while this block is being computed.
         if (s + kPrefetch < nslots) {
           const std::uint32_t ahead = nbr[s + kPrefetch];
           __builtin_prefetch(&pos[ahead]);
           __builtin_prefetch(&dyn[ahead]);
           __builtin_prefetch(&reaction[reaction_index[s + kPrefetch]], 1);
         }
+        const KernelPos& pi = pos[i];
         const std::uint32_t j = nbr[s];
         const KernelPos& pj = pos[j];
         Vec3 d{pi.x - pj.x, pi.y - pj.y, pi.z - pj.z};
         if (periodic) d.z = pz.image(d.z);
-        const double rj = pj.r;
-        const double cut = ri + rj;
+        const double cut = pi.r + pj.r;
         const double r2 = norm2(d);
         if (r2 >= cut * cut) {
           if (touching[s]) {
@@ -396,45 +415,77 @@ void Simulation::pair_forces(double dt) {
           continue;
         }
         const double r = std::sqrt(r2);
-        const KernelDyn& dj = dyn[j];
-        const double mj = dj.m;
+        const double overlap = cut - r;
+        const double r_min = std::min(pi.r, pj.r);
+        if (overlap > max_ov * r_min && faults_[chunk].what.empty()) {
+          faults_[chunk].what =
+              overlap_fault(i, "particle id " + std::to_string(p_.id[j]), overlap, r_min);
+        }
+        const Vec3 n = d * (1.0 / r);
+        touch[n_touch++] = {s, static_cast<std::uint32_t>(i), j, r, n.x, n.y, n.z};
+      }
+      for (std::uint32_t q = 0; q < n_touch; q += 2) {
+        // Lane 0: pair q; lane 1: pair q + 1 (or q again, discarded, at an odd end).
+        const int n_lanes = q + 1 < n_touch ? 2 : 1;
+        const PairTouch& ta = touch[q];
+        const PairTouch& tb = touch[q + static_cast<std::uint32_t>(n_lanes) - 1];
+        const KernelDyn &dia = dyn[ta.i], &dib = dyn[tb.i];
+        const KernelDyn &dja = dyn[ta.j], &djb = dyn[tb.j];
+        const v2d ri = lanes(pos[ta.i].r, pos[tb.i].r), rj = lanes(pos[ta.j].r, pos[tb.j].r);
+        const v2d mi = lanes(dia.m, dib.m), mj = lanes(dja.m, djb.m);
+        const v2d cut = ri + rj;
         // R* and m* share one division that does not wait for the square root; both are
         // symmetric in i, j, so the pair's force on j stays the exact negation of that on i.
-        const double msum = mi + mj;
-        const double inv_cm = 1.0 / (cut * msum);
-        ContactKinematics k;
-        k.n = d * (1.0 / r);
-        k.overlap = cut - r;
-        if (k.overlap > max_ov * std::min(ri, rj) && faults_[chunk].what.empty()) {
-          faults_[chunk].what = overlap_fault(i, "particle id " + std::to_string(p_.id[j]),
-                                              k.overlap, std::min(ri, rj));
-        }
-        const double ci = ri - 0.5 * k.overlap, cj = rj - 0.5 * k.overlap;
-        const Vec3 wi{di.wx, di.wy, di.wz}, wj{dj.wx, dj.wy, dj.wz};
-        k.v_rel = Vec3{di.vx - dj.vx, di.vy - dj.vy, di.vz - dj.vz};
+        const v2d msum = mi + mj;
+        const v2d inv_cm = 1.0 / (cut * msum);
+        PairKinematicsLanes k;
+        k.overlap = cut - lanes(ta.r, tb.r);
+        const v2d ci = ri - 0.5 * k.overlap, cj = rj - 0.5 * k.overlap;
+        const V3 wi{lanes(dia.wx, dib.wx), lanes(dia.wy, dib.wy), lanes(dia.wz, dib.wz)};
+        const V3 wj{lanes(dja.wx, djb.wx), lanes(dja.wy, djb.wy), lanes(dja.wz, djb.wz)};
+        k.n = {lanes(ta.nx, tb.nx), lanes(ta.ny, tb.ny), lanes(ta.nz, tb.nz)};
+        k.v_rel = {lanes(dia.vx, dib.vx) - lanes(dja.vx, djb.vx),
+                   lanes(dia.vy, dib.vy) - lanes(dja.vy, djb.vy),
+                   lanes(dia.vz, dib.vz) - lanes(dja.vz, djb.vz)};
         k.arm_omega = wi * ci + wj * cj;
         k.omega_rel = wi - wj;
         k.r_eff = ri * rj * (msum * inv_cm);
         k.m_eff = mi * mj * (cut * inv_cm);
+        V3 sh = lanes(shear[ta.slot].v, shear[tb.slot].v);
+        V3 rl{};
         if constexpr (kRolling == RollingKind::epsd) {
-          k.i_roll = 1.0 / (1.0 / (di.inertia + mi * ri * ri) + 1.0 / (dj.inertia + mj * rj * rj));
+          k.i_roll = 1.0 / (1.0 / (lanes(dia.inertia, dib.inertia) + mi * ri * ri) +
+                            1.0 / (lanes(dja.inertia, djb.inertia) + mj * rj * rj));
+          rl = lanes(roll[ta.slot].v, roll[tb.slot].v);
         }
-        const ContactForces c = evaluate_contact<kRolling>(
-            row[mat[j]], k, dt, shear[s].v, kRolling == RollingKind::epsd ? roll[s].v : nullptr);
-        const Vec3 nt = cross(k.n, c.tangential);
-        f += c.force;
-        t += c.rolling - nt * ci;
-        const Vec3 tj = -(c.rolling + nt * cj);
-        reaction[reaction_index[s]] = {{-c.force.x, -c.force.y, -c.force.z}, {tj.x, tj.y, tj.z}};
-        if (record && !touching[s]) {
-          const double vn = dot(k.v_rel, k.n);
-          impacts_[chunk].push_back({mat[i], mat[j], -1, 0.5 * k.m_eff * vn * vn});
+        const PairCoefficients& ca =
+            table[static_cast<std::size_t>(mat[ta.i]) * nm + static_cast<std::size_t>(mat[ta.j])];
+        const PairCoefficients& cb =
+            table[static_cast<std::size_t>(mat[tb.i]) * nm + static_cast<std::size_t>(mat[tb.j])];
+        const PairForceLanes c =
+            evaluate_contact_lanes<kRolling>(PairCoefficientLanes(ca, cb), k, dt, sh, rl);
+        const V3 nt = cross(k.n, c.tangential);
+        const V3 ti = c.rolling - nt * ci;
+        const V3 tj = -(c.rolling + nt * cj);
+        const V3 fj = -c.force;
+        for (int l = 0; l < n_lanes; ++l) {
+          const PairTouch& tl = touch[q + static_cast<std::uint32_t>(l)];
+          const std::uint32_t sl = tl.slot, il = tl.i;
+          fx[il] += c.force.x[l], fy[il] += c.force.y[l], fz[il] += c.force.z[l];
+          tx[il] += ti.x[l], ty[il] += ti.y[l], tz[il] += ti.z[l];
+          PairReaction& react = reaction[reaction_index[sl]];
+          store_lane(fj, l, react.f);
+          store_lane(tj, l, react.t);
+          store_lane(sh, l, shear[sl].v);
+          if constexpr (kRolling == RollingKind::epsd) store_lane(rl, l, roll[sl].v);
+          if (record && !touching[sl]) {
+            impacts_[chunk].push_back(
+                {mat[il], mat[tl.j], -1, 0.5 * k.m_eff[l] * c.vn[l] * c.vn[l]});
+          }
+          touching[sl] = 1;
         }
-        touching[s] = 1;
-        ++contacts;
       }
-      fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
-      tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
+      contacts += n_touch;
     }
     chunk_contacts_[chunk] = contacts;
   });
