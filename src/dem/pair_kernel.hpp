@@ -13,7 +13,11 @@
 #include <cstdint>
 #include <cstring>
 
+#include <vector>
+
 #include "sagmill/dem/contact_model.hpp"
+#include "sagmill/dem/neighbor_list.hpp"
+#include "sagmill/dem/simulation.hpp"
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -231,6 +235,110 @@ inline PairForceLanes evaluate_contact_lanes(const PairCoefficientLanes& c,
     shear = select(sliding_law, spring, shear);
   }
   return out;
+}
+
+/// What the force pass reads and writes: the packed particle state (`Pos`: x, y, z, r;
+/// `Dyn`: vx..vz, m, wx..wz, inertia), the pair table, the neighbour list's history and
+/// reactions, and the owners' force and torque sums.
+template <class Pos, class Dyn>
+struct PairPass {
+  const Pos* pos;
+  const Dyn* dyn;
+  const std::int32_t* mat;
+  const PairCoefficients* table;
+  std::size_t nm;  ///< material count (row length of `table`)
+  Spring* shear;
+  Spring* roll;  ///< EPSD only
+  PairReaction* reaction;
+  const std::uint32_t* reaction_index;
+  std::uint8_t* touching;
+  double* sum[6];                     ///< fx, fy, fz, tx, ty, tz of the owners
+  double dt;                          ///< history step (0: evaluate without advancing)
+  std::vector<ImpactEvent>* impacts;  ///< onsets are recorded here unless null
+};
+
+/// Force pass over the touching pairs `touch[0, n_touch)` found by the geometry pass, two
+/// at a time: contact law, reaction on the partner, history, the owner's sums (added in
+/// the order of the list), impact onsets. A function of its own so that the register
+/// allocation of the geometry pass around it does not suffer from this one (and the
+/// reverse): inlined together, the geometry pass spilled its separation vector.
+template <RollingKind kRolling, class Pos, class Dyn>
+[[gnu::noinline]] void pair_force_pass(const PairTouch* touch, std::uint32_t n_touch,
+                                       const PairPass<Pos, Dyn>& p) {
+  const Pos* pos = p.pos;
+  const Dyn* dyn = p.dyn;
+  const std::int32_t* mat = p.mat;
+  const PairCoefficients* table = p.table;
+  const std::size_t nm = p.nm;
+  Spring* shear = p.shear;
+  Spring* roll = p.roll;
+  PairReaction* reaction = p.reaction;
+  const std::uint32_t* reaction_index = p.reaction_index;
+  std::uint8_t* touching = p.touching;
+  double *fx = p.sum[0], *fy = p.sum[1], *fz = p.sum[2];
+  double *tx = p.sum[3], *ty = p.sum[4], *tz = p.sum[5];
+  const double dt = p.dt;
+  std::vector<ImpactEvent>* impacts = p.impacts;
+  for (std::uint32_t q = 0; q < n_touch; q += 2) {
+    // Lane 0: pair q; lane 1: pair q + 1 (or q again, discarded, at an odd end).
+    const int n_lanes = q + 1 < n_touch ? 2 : 1;
+    const PairTouch& ta = touch[q];
+    const PairTouch& tb = touch[q + static_cast<std::uint32_t>(n_lanes) - 1];
+    const Dyn &dia = dyn[ta.i], &dib = dyn[tb.i];
+    const Dyn &dja = dyn[ta.j], &djb = dyn[tb.j];
+    const v2d ri = lanes(pos[ta.i].r, pos[tb.i].r), rj = lanes(pos[ta.j].r, pos[tb.j].r);
+    const v2d mi = lanes(dia.m, dib.m), mj = lanes(dja.m, djb.m);
+    const v2d cut = ri + rj;
+    // R* and m* share one division that does not wait for the square root; both are
+    // symmetric in i, j, so the pair's force on j stays the exact negation of that on i.
+    const v2d msum = mi + mj;
+    const v2d inv_cm = 1.0 / (cut * msum);
+    PairKinematicsLanes k;
+    k.overlap = cut - lanes(ta.r, tb.r);
+    const v2d ci = ri - 0.5 * k.overlap, cj = rj - 0.5 * k.overlap;
+    const V3 wi{lanes(dia.wx, dib.wx), lanes(dia.wy, dib.wy), lanes(dia.wz, dib.wz)};
+    const V3 wj{lanes(dja.wx, djb.wx), lanes(dja.wy, djb.wy), lanes(dja.wz, djb.wz)};
+    k.n = {lanes(ta.nx, tb.nx), lanes(ta.ny, tb.ny), lanes(ta.nz, tb.nz)};
+    k.v_rel = {lanes(dia.vx, dib.vx) - lanes(dja.vx, djb.vx),
+               lanes(dia.vy, dib.vy) - lanes(dja.vy, djb.vy),
+               lanes(dia.vz, dib.vz) - lanes(dja.vz, djb.vz)};
+    k.arm_omega = wi * ci + wj * cj;
+    k.omega_rel = wi - wj;
+    k.r_eff = ri * rj * (msum * inv_cm);
+    k.m_eff = mi * mj * (cut * inv_cm);
+    V3 sh = lanes(shear[ta.slot].v, shear[tb.slot].v);
+    V3 rl{};
+    if constexpr (kRolling == RollingKind::epsd) {
+      k.i_roll = 1.0 / (1.0 / (lanes(dia.inertia, dib.inertia) + mi * ri * ri) +
+                        1.0 / (lanes(dja.inertia, djb.inertia) + mj * rj * rj));
+      rl = lanes(roll[ta.slot].v, roll[tb.slot].v);
+    }
+    const PairCoefficients& ca =
+        table[static_cast<std::size_t>(mat[ta.i]) * nm + static_cast<std::size_t>(mat[ta.j])];
+    const PairCoefficients& cb =
+        table[static_cast<std::size_t>(mat[tb.i]) * nm + static_cast<std::size_t>(mat[tb.j])];
+    const PairForceLanes c =
+        evaluate_contact_lanes<kRolling>(PairCoefficientLanes(ca, cb), k, dt, sh, rl);
+    const V3 nt = cross(k.n, c.tangential);
+    const V3 ti = c.rolling - nt * ci;
+    const V3 tj = -(c.rolling + nt * cj);
+    const V3 fj = -c.force;
+    for (int l = 0; l < n_lanes; ++l) {
+      const PairTouch& tl = touch[q + static_cast<std::uint32_t>(l)];
+      const std::uint32_t sl = tl.slot, il = tl.i;
+      fx[il] += c.force.x[l], fy[il] += c.force.y[l], fz[il] += c.force.z[l];
+      tx[il] += ti.x[l], ty[il] += ti.y[l], tz[il] += ti.z[l];
+      PairReaction& react = reaction[reaction_index[sl]];
+      store_lane(fj, l, react.f);
+      store_lane(tj, l, react.t);
+      store_lane(sh, l, shear[sl].v);
+      if constexpr (kRolling == RollingKind::epsd) store_lane(rl, l, roll[sl].v);
+      if (impacts && !touching[sl]) {
+        impacts->push_back({mat[il], mat[tl.j], -1, 0.5 * k.m_eff[l] * c.vn[l] * c.vn[l]});
+      }
+      touching[sl] = 1;
+    }
+  }
 }
 
 }  // namespace sagmill::dem::detail

@@ -17,16 +17,11 @@ namespace sagmill::dem {
 
 using detail::chunk_count;
 using detail::deterministic_sum;
-using detail::evaluate_contact_lanes;
 using detail::for_each_chunk;
 using detail::kTouchBlock;
-using detail::lanes;
-using detail::PairCoefficientLanes;
-using detail::PairForceLanes;
-using detail::PairKinematicsLanes;
+using detail::pair_force_pass;
+using detail::PairPass;
 using detail::PairTouch;
-using detail::v2d;
-using detail::V3;
 
 struct Simulation::Scratch {
   std::vector<WallContact> contacts;
@@ -381,12 +376,37 @@ void Simulation::pair_forces(double dt) {
     // The chunk's slots alternate between two passes: the geometry pass finds up to
     // kTouchBlock touching pairs (and clears the history of those that stopped touching),
     // the force pass evaluates the contact law on that compact list, two pairs at a time.
+    const PairPass<KernelPos, KernelDyn> pass{pos,
+                                              dyn,
+                                              mat,
+                                              table,
+                                              nm,
+                                              shear,
+                                              roll,
+                                              reaction,
+                                              reaction_index,
+                                              touching,
+                                              {fx, fy, fz, tx, ty, tz},
+                                              dt,
+                                              record ? &impacts_[chunk] : nullptr};
+    // The chunk's first pair (in slot order) whose overlap is beyond the limit.
+    const auto report_overlap = [&](const PairTouch* touch, std::uint32_t n_touch) {
+      for (std::uint32_t q = 0; q < n_touch && faults_[chunk].what.empty(); ++q) {
+        const double ri = pos[touch[q].i].r, rj = pos[touch[q].j].r;
+        const double overlap = (ri + rj) - touch[q].r, r_min = std::min(ri, rj);
+        if (overlap > max_ov * r_min) {
+          faults_[chunk].what = overlap_fault(
+              touch[q].i, "particle id " + std::to_string(p_.id[touch[q].j]), overlap, r_min);
+        }
+      }
+    };
     const std::uint32_t s_stop = off[end];
     std::uint32_t s = off[begin];
     std::size_t i = begin;  // owner of slot s
     while (s < s_stop) {
       PairTouch touch[kTouchBlock];
       std::uint32_t n_touch = 0;
+      double worst_excess = -1.0;  // max over the block of overlap - limit
       for (; s < s_stop && n_touch < kTouchBlock; ++s) {
         while (s >= off[i + 1])
           ++i;
@@ -415,76 +435,14 @@ void Simulation::pair_forces(double dt) {
           continue;
         }
         const double r = std::sqrt(r2);
-        const double overlap = cut - r;
-        const double r_min = std::min(pi.r, pj.r);
-        if (overlap > max_ov * r_min && faults_[chunk].what.empty()) {
-          faults_[chunk].what =
-              overlap_fault(i, "particle id " + std::to_string(p_.id[j]), overlap, r_min);
-        }
         const Vec3 n = d * (1.0 / r);
         touch[n_touch++] = {s, static_cast<std::uint32_t>(i), j, r, n.x, n.y, n.z};
+        // The overlap limit is checked after the loop, and only if some pair exceeds it:
+        // a possible call in here would make every value live across it spill.
+        worst_excess = std::max(worst_excess, (cut - r) - max_ov * std::min(pi.r, pj.r));
       }
-      for (std::uint32_t q = 0; q < n_touch; q += 2) {
-        // Lane 0: pair q; lane 1: pair q + 1 (or q again, discarded, at an odd end).
-        const int n_lanes = q + 1 < n_touch ? 2 : 1;
-        const PairTouch& ta = touch[q];
-        const PairTouch& tb = touch[q + static_cast<std::uint32_t>(n_lanes) - 1];
-        const KernelDyn &dia = dyn[ta.i], &dib = dyn[tb.i];
-        const KernelDyn &dja = dyn[ta.j], &djb = dyn[tb.j];
-        const v2d ri = lanes(pos[ta.i].r, pos[tb.i].r), rj = lanes(pos[ta.j].r, pos[tb.j].r);
-        const v2d mi = lanes(dia.m, dib.m), mj = lanes(dja.m, djb.m);
-        const v2d cut = ri + rj;
-        // R* and m* share one division that does not wait for the square root; both are
-        // symmetric in i, j, so the pair's force on j stays the exact negation of that on i.
-        const v2d msum = mi + mj;
-        const v2d inv_cm = 1.0 / (cut * msum);
-        PairKinematicsLanes k;
-        k.overlap = cut - lanes(ta.r, tb.r);
-        const v2d ci = ri - 0.5 * k.overlap, cj = rj - 0.5 * k.overlap;
-        const V3 wi{lanes(dia.wx, dib.wx), lanes(dia.wy, dib.wy), lanes(dia.wz, dib.wz)};
-        const V3 wj{lanes(dja.wx, djb.wx), lanes(dja.wy, djb.wy), lanes(dja.wz, djb.wz)};
-        k.n = {lanes(ta.nx, tb.nx), lanes(ta.ny, tb.ny), lanes(ta.nz, tb.nz)};
-        k.v_rel = {lanes(dia.vx, dib.vx) - lanes(dja.vx, djb.vx),
-                   lanes(dia.vy, dib.vy) - lanes(dja.vy, djb.vy),
-                   lanes(dia.vz, dib.vz) - lanes(dja.vz, djb.vz)};
-        k.arm_omega = wi * ci + wj * cj;
-        k.omega_rel = wi - wj;
-        k.r_eff = ri * rj * (msum * inv_cm);
-        k.m_eff = mi * mj * (cut * inv_cm);
-        V3 sh = lanes(shear[ta.slot].v, shear[tb.slot].v);
-        V3 rl{};
-        if constexpr (kRolling == RollingKind::epsd) {
-          k.i_roll = 1.0 / (1.0 / (lanes(dia.inertia, dib.inertia) + mi * ri * ri) +
-                            1.0 / (lanes(dja.inertia, djb.inertia) + mj * rj * rj));
-          rl = lanes(roll[ta.slot].v, roll[tb.slot].v);
-        }
-        const PairCoefficients& ca =
-            table[static_cast<std::size_t>(mat[ta.i]) * nm + static_cast<std::size_t>(mat[ta.j])];
-        const PairCoefficients& cb =
-            table[static_cast<std::size_t>(mat[tb.i]) * nm + static_cast<std::size_t>(mat[tb.j])];
-        const PairForceLanes c =
-            evaluate_contact_lanes<kRolling>(PairCoefficientLanes(ca, cb), k, dt, sh, rl);
-        const V3 nt = cross(k.n, c.tangential);
-        const V3 ti = c.rolling - nt * ci;
-        const V3 tj = -(c.rolling + nt * cj);
-        const V3 fj = -c.force;
-        for (int l = 0; l < n_lanes; ++l) {
-          const PairTouch& tl = touch[q + static_cast<std::uint32_t>(l)];
-          const std::uint32_t sl = tl.slot, il = tl.i;
-          fx[il] += c.force.x[l], fy[il] += c.force.y[l], fz[il] += c.force.z[l];
-          tx[il] += ti.x[l], ty[il] += ti.y[l], tz[il] += ti.z[l];
-          PairReaction& react = reaction[reaction_index[sl]];
-          store_lane(fj, l, react.f);
-          store_lane(tj, l, react.t);
-          store_lane(sh, l, shear[sl].v);
-          if constexpr (kRolling == RollingKind::epsd) store_lane(rl, l, roll[sl].v);
-          if (record && !touching[sl]) {
-            impacts_[chunk].push_back(
-                {mat[il], mat[tl.j], -1, 0.5 * k.m_eff[l] * c.vn[l] * c.vn[l]});
-          }
-          touching[sl] = 1;
-        }
-      }
+      if (worst_excess > 0.0) report_overlap(touch, n_touch);
+      pair_force_pass<kRolling>(touch, n_touch, pass);
       contacts += n_touch;
     }
     chunk_contacts_[chunk] = contacts;
