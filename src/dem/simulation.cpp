@@ -21,7 +21,7 @@ using detail::for_each_chunk;
 using detail::kTouchBlock;
 using detail::pair_force_pass;
 using detail::PairPass;
-using detail::PairTouch;
+using detail::TouchList;
 
 struct Simulation::Scratch {
   std::vector<WallContact> contacts;
@@ -390,34 +390,29 @@ void Simulation::pair_forces(double dt) {
                                               dt,
                                               record ? &impacts_[chunk] : nullptr};
     // The chunk's first pair (in slot order) whose overlap is beyond the limit.
-    const auto report_overlap = [&](const PairTouch* touch, std::uint32_t n_touch) {
-      for (std::uint32_t q = 0; q < n_touch && faults_[chunk].what.empty(); ++q) {
-        const double ri = pos[touch[q].i].r, rj = pos[touch[q].j].r;
-        const double overlap = (ri + rj) - touch[q].r, r_min = std::min(ri, rj);
+    const auto report_overlap = [&](const TouchList& touch) {
+      for (std::uint32_t q = 0; q < touch.size && faults_[chunk].what.empty(); ++q) {
+        const double ri = pos[touch.i[q]].r, rj = pos[touch.j[q]].r;
+        const double overlap = (ri + rj) - touch.r[q], r_min = std::min(ri, rj);
         if (overlap > max_ov * r_min) {
           faults_[chunk].what = overlap_fault(
-              touch[q].i, "particle id " + std::to_string(p_.id[touch[q].j]), overlap, r_min);
+              touch.i[q], "particle id " + std::to_string(p_.id[touch.j[q]]), overlap, r_min);
         }
       }
     };
     const std::uint32_t s_stop = off[end];
     std::uint32_t s = off[begin];
-    std::size_t i = begin;  // owner of slot s
+    std::size_t i = begin;            // owner of slot s
+    std::uint32_t next = off[i + 1];  // i's slots end here
     while (s < s_stop) {
-      PairTouch touch[kTouchBlock];
-      std::uint32_t n_touch = 0;
+      TouchList touch;
       double worst_excess = -1.0;  // max over the block of overlap - limit
-      for (; s < s_stop && n_touch < kTouchBlock; ++s) {
-        while (s >= off[i + 1])
-          ++i;
+      for (; s < s_stop && !touch.full(); ++s) {
+        while (s == next)  // (a particle without slots is skipped)
+          next = off[++i + 1];
         // Partners of particles a few slots ahead are not in cache yet at 1e5+ particles:
         // fetch them while this block is being computed.
-        if (s + kPrefetch < nslots) {
-          const std::uint32_t ahead = nbr[s + kPrefetch];
-          __builtin_prefetch(&pos[ahead]);
-          __builtin_prefetch(&dyn[ahead]);
-          __builtin_prefetch(&reaction[reaction_index[s + kPrefetch]], 1);
-        }
+        if (s + kPrefetch < nslots) __builtin_prefetch(&pos[nbr[s + kPrefetch]]);
         const KernelPos& pi = pos[i];
         const std::uint32_t j = nbr[s];
         const KernelPos& pj = pos[j];
@@ -434,16 +429,21 @@ void Simulation::pair_forces(double dt) {
           }
           continue;
         }
+        // What the force pass will read of a touching pair, fetched now: it comes up to
+        // kTouchBlock pairs later.
+        __builtin_prefetch(&dyn[j]);
+        __builtin_prefetch(&reaction[reaction_index[s]], 1);
         const double r = std::sqrt(r2);
         const Vec3 n = d * (1.0 / r);
-        touch[n_touch++] = {s, static_cast<std::uint32_t>(i), j, r, n.x, n.y, n.z};
-        // The overlap limit is checked after the loop, and only if some pair exceeds it:
-        // a possible call in here would make every value live across it spill.
+        touch.push(s, static_cast<std::uint32_t>(i), j, r, n);
+        // The overlap limit is checked after the loop, and only if some pair exceeds it: a
+        // possible call in here would make every value live across it spill.
         worst_excess = std::max(worst_excess, (cut - r) - max_ov * std::min(pi.r, pj.r));
       }
-      if (worst_excess > 0.0) report_overlap(touch, n_touch);
-      pair_force_pass<kRolling>(touch, n_touch, pass);
-      contacts += n_touch;
+      if (worst_excess > 0.0) report_overlap(touch);
+      touch.pad();
+      pair_force_pass<kRolling>(touch, pass);
+      contacts += touch.size;
     }
     chunk_contacts_[chunk] = contacts;
   });
