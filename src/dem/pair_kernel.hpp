@@ -26,7 +26,7 @@ namespace sagmill::dem::detail {
 
 /// Touching pairs collected by the geometry pass before the force pass runs over them
 /// (even, so that only a chunk's last batch can leave a lane empty).
-constexpr std::uint32_t kTouchBlock = 32;
+constexpr std::uint32_t kTouchBlock = 64;
 
 using v2d = double __attribute__((vector_size(16)));
 using v2m = long long __attribute__((vector_size(16)));  ///< lane masks of comparisons
@@ -197,16 +197,17 @@ inline void rotate_into_plane(V3& spring, const V3& n) {
   const V3 in_plane = spring - n * dot(spring, n);
   const v2d proj2 = norm2(in_plane);
   const V3 rotated = in_plane * vsqrt(len2 / proj2);
-  if (all((len2 != zero) & (proj2 > zero))) {
+  if (all(len2 != zero) && all(proj2 > zero)) {  // (one mask each: their & is slow)
     spring = rotated;
-  } else {  // a new contact's empty spring stays as it is; one along n is only
-            // projected
+  } else {
+    // A new contact's empty spring stays as it is; one along n is only projected.
     spring = select(len2 == zero, spring, select(proj2 > zero, rotated, in_plane));
   }
 }
 
-/// evaluate_contact<kRolling> for two contacts; `shear`, `roll` hold both lanes' springs
-/// and are advanced (they stay as given in a lane whose pair has no tangential model).
+/// evaluate_contact<kRolling> for two contacts. The shear springs are read from `shear_a`,
+/// `shear_b` (3 doubles each) and returned advanced in `shear` (as read in a lane whose
+/// pair has no tangential model); `roll` holds both EPSD springs and is advanced in place.
 template <RollingKind kRolling, class Kinematics>
 inline PairForceLanes evaluate_contact_lanes(const PairCoefficientLanes& c, const Kinematics& k,
                                              double dt, const double* shear_a,
@@ -317,7 +318,7 @@ struct PairPass {
   }
 }
 
-/// Force pass over the touching pairs `touch[0, n_touch)` found by the geometry pass, two
+/// Force pass over the touching pairs in `touch` found by the geometry pass, two
 /// at a time: contact law, reaction on the partner, history, the owner's sums (added in the
 /// order of the list), impact onsets. A function of its own so that the register allocation
 /// of the geometry pass around it does not suffer from this one (and the reverse): inlined

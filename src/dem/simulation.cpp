@@ -404,16 +404,18 @@ void Simulation::pair_forces(double dt) {
     std::uint32_t s = off[begin];
     std::size_t i = begin;            // owner of slot s
     std::uint32_t next = off[i + 1];  // i's slots end here
+    KernelPos pi = pos[i];            // (a copy: few registers are live in this pass)
     while (s < s_stop) {
       TouchList touch;
       double worst_excess = -1.0;  // max over the block of overlap - limit
       for (; s < s_stop && !touch.full(); ++s) {
-        while (s == next)  // (a particle without slots is skipped)
+        while (s == next) {  // (a particle without slots is skipped)
           next = off[++i + 1];
+          pi = pos[i];
+        }
         // Partners of particles a few slots ahead are not in cache yet at 1e5+ particles:
         // fetch them while this block is being computed.
         if (s + kPrefetch < nslots) __builtin_prefetch(&pos[nbr[s + kPrefetch]]);
-        const KernelPos& pi = pos[i];
         const std::uint32_t j = nbr[s];
         const KernelPos& pj = pos[j];
         Vec3 d{pi.x - pj.x, pi.y - pj.y, pi.z - pj.z};
