@@ -18,7 +18,6 @@ namespace sagmill::dem {
 using detail::chunk_count;
 using detail::deterministic_sum;
 using detail::for_each_chunk;
-using detail::kTouchBlock;
 using detail::pair_force_pass;
 using detail::PairPass;
 using detail::TouchList;
