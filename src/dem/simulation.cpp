@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "pair_kernel.hpp"
 #include "parallel.hpp"
 #include "sagmill/dem/time_step.hpp"
 #include "sagmill/io/config.hpp"
@@ -18,6 +19,9 @@ using detail::chunk_count;
 using detail::deterministic_sum;
 using detail::for_each_chunk;
 using detail::for_each_chunk_balanced;
+using detail::pair_force_pass;
+using detail::PairPass;
+using detail::TouchList;
 
 struct Simulation::Scratch {
   std::vector<WallContact> contacts;
@@ -358,7 +362,8 @@ std::string Simulation::overlap_fault(std::size_t i, const std::string& other, d
 
 template <RollingKind kRolling>
 void Simulation::pair_forces(double dt) {
-  for_each_chunk(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+  // dt by value: captured by reference it was reloaded through two pointers per contact.
+  for_each_chunk(p_.size(), [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
     // Everything the loop reads is a local of the chunk: through the lambda's captured
     // references the compiler must reload each pointer after every store (the byte-wide
     // `touching` store may alias anything), which cost ~15 % of the pair pass.
@@ -383,28 +388,61 @@ void Simulation::pair_forces(double dt) {
     const PeriodicZ pz = settings_.periodic_z;  // minimum image in z (off: one predicted branch)
     const bool periodic = pz.enabled;
     std::size_t contacts = 0;
+    // Each particle's force and torque are summed in memory, contact by contact in slot
+    // order (the order a register sum would take), so that the contacts of different
+    // particles can share the force pass's two lanes.
     for (std::size_t i = begin; i < end; ++i) {
-      const KernelPos pi = pos[i];
-      const KernelDyn di = dyn[i];
-      const Vec3 xi{pi.x, pi.y, pi.z}, vi{di.vx, di.vy, di.vz}, wi{di.wx, di.wy, di.wz};
-      const double ri = pi.r, mi = di.m;
-      const PairCoefficients* row = table + static_cast<std::size_t>(mat[i]) * nm;
-      Vec3 f{}, t{};
-      for (std::uint32_t s = off[i]; s < off[i + 1]; ++s) {
-        // Partners of particles a few slots ahead are not in cache yet at 1e5+ particles:
-        // fetch them while this contact is being computed.
-        if (s + kPrefetch < nslots) {
-          const std::uint32_t ahead = nbr[s + kPrefetch];
-          __builtin_prefetch(&pos[ahead]);
-          __builtin_prefetch(&dyn[ahead]);
-          __builtin_prefetch(&reaction[reaction_index[s + kPrefetch]], 1);
+      fx[i] = fy[i] = fz[i] = 0.0;
+      tx[i] = ty[i] = tz[i] = 0.0;
+    }
+    // The chunk's slots alternate between two passes: the geometry pass finds up to
+    // kTouchBlock touching pairs (and clears the history of those that stopped touching),
+    // the force pass evaluates the contact law on that compact list, two pairs at a time.
+    const PairPass<KernelPos, KernelDyn> pass{pos,
+                                              dyn,
+                                              mat,
+                                              table,
+                                              nm,
+                                              shear,
+                                              roll,
+                                              reaction,
+                                              reaction_index,
+                                              touching,
+                                              {fx, fy, fz, tx, ty, tz},
+                                              dt,
+                                              record ? &impacts_[chunk] : nullptr};
+    // The chunk's first pair (in slot order) whose overlap is beyond the limit.
+    const auto report_overlap = [&](const TouchList& touch) {
+      for (std::uint32_t q = 0; q < touch.size && faults_[chunk].what.empty(); ++q) {
+        const double ri = pos[touch.i[q]].r, rj = pos[touch.j[q]].r;
+        const double overlap = (ri + rj) - touch.r[q], r_min = std::min(ri, rj);
+        if (overlap > max_ov * r_min) {
+          faults_[chunk].what = overlap_fault(
+              touch.i[q], "particle id " + std::to_string(p_.id[touch.j[q]]), overlap, r_min);
         }
+      }
+    };
+    const std::uint32_t s_stop = off[end];
+    std::uint32_t s = off[begin];
+    std::size_t i = begin;            // owner of slot s
+    std::uint32_t next = off[i + 1];  // i's slots end here
+    KernelPos pi = pos[i];            // (a copy: few registers are live in this pass)
+    while (s < s_stop) {
+      TouchList touch;
+      double worst_excess = -1.0;  // max over the block of overlap - limit
+      for (; s < s_stop && !touch.full(); ++s) {
+        while (s == next) {  // (a particle without slots is skipped)
+          next = off[++i + 1];
+          pi = pos[i];
+        }
+        // Partners of particles a few slots ahead are not in cache yet at 1e5+ particles:
+        // fetch them while this block is being computed.
+        if (s + kPrefetch < nslots) __builtin_prefetch(&pos[nbr[s + kPrefetch]]);
         const std::uint32_t j = nbr[s];
         const KernelPos& pj = pos[j];
-        Vec3 d{xi.x - pj.x, xi.y - pj.y, xi.z - pj.z};
+        Vec3 d{pi.x - pj.x, pi.y - pj.y, pi.z - pj.z};
         if (periodic) d.z = pz.image(d.z);
-        const double rj = pj.r;
-        const double cut = ri + rj;
+        const double cut = pi.r + pj.r;
         const double r2 = norm2(d);
         if (r2 >= cut * cut) {
           if (touching[s]) {
@@ -415,46 +453,21 @@ void Simulation::pair_forces(double dt) {
           }
           continue;
         }
+        // What the force pass will read of a touching pair, fetched now: it comes up to
+        // kTouchBlock pairs later.
+        __builtin_prefetch(&dyn[j]);
+        __builtin_prefetch(&reaction[reaction_index[s]], 1);
         const double r = std::sqrt(r2);
-        const KernelDyn& dj = dyn[j];
-        const double mj = dj.m;
-        // R* and m* share one division that does not wait for the square root; both are
-        // symmetric in i, j, so the pair's force on j stays the exact negation of that on i.
-        const double msum = mi + mj;
-        const double inv_cm = 1.0 / (cut * msum);
-        ContactKinematics k;
-        k.n = d * (1.0 / r);
-        k.overlap = cut - r;
-        if (k.overlap > max_ov * std::min(ri, rj) && faults_[chunk].what.empty()) {
-          faults_[chunk].what = overlap_fault(i, "particle id " + std::to_string(p_.id[j]),
-                                              k.overlap, std::min(ri, rj));
-        }
-        const double ci = ri - 0.5 * k.overlap, cj = rj - 0.5 * k.overlap;
-        const Vec3 wj{dj.wx, dj.wy, dj.wz};
-        k.v_rel = vi - Vec3{dj.vx, dj.vy, dj.vz};
-        k.arm_omega = wi * ci + wj * cj;
-        k.omega_rel = wi - wj;
-        k.r_eff = ri * rj * (msum * inv_cm);
-        k.m_eff = mi * mj * (cut * inv_cm);
-        if constexpr (kRolling == RollingKind::epsd) {
-          k.i_roll = 1.0 / (1.0 / (di.inertia + mi * ri * ri) + 1.0 / (dj.inertia + mj * rj * rj));
-        }
-        const ContactForces c = evaluate_contact<kRolling>(
-            row[mat[j]], k, dt, shear[s].v, kRolling == RollingKind::epsd ? roll[s].v : nullptr);
-        const Vec3 nt = cross(k.n, c.tangential);
-        f += c.force;
-        t += c.rolling - nt * ci;
-        const Vec3 tj = -(c.rolling + nt * cj);
-        reaction[reaction_index[s]] = {{-c.force.x, -c.force.y, -c.force.z}, {tj.x, tj.y, tj.z}};
-        if (record && !touching[s]) {
-          const double vn = dot(k.v_rel, k.n);
-          impacts_[chunk].push_back({mat[i], mat[j], -1, 0.5 * k.m_eff * vn * vn});
-        }
-        touching[s] = 1;
-        ++contacts;
+        const Vec3 n = d * (1.0 / r);
+        touch.push(s, static_cast<std::uint32_t>(i), j, r, n);
+        // The overlap limit is checked after the loop, and only if some pair exceeds it: a
+        // possible call in here would make every value live across it spill.
+        worst_excess = std::max(worst_excess, (cut - r) - max_ov * std::min(pi.r, pj.r));
       }
-      fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
-      tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
+      if (worst_excess > 0.0) report_overlap(touch);
+      touch.pad();
+      pair_force_pass<kRolling>(touch, pass);
+      contacts += touch.size;
     }
     chunk_contacts_[chunk] = contacts;
   });
