@@ -226,7 +226,8 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   const std::size_t nchunks = detail::chunk_count(n);
   if (chunks_.size() < nchunks) chunks_.resize(nchunks);
   count_.resize(n);
-  for_each_chunk(n, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+  // Dynamic: the search costs more where the charge is dense; outputs are per chunk.
+  detail::for_each_chunk_balanced(n, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     ChunkOut& out = chunks_[chunk];
     out.nbr.clear();
     out.shear.clear();

@@ -4,7 +4,9 @@
 // depend on how many threads ran or which thread took which chunk.
 #include <omp.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <vector>
 
 #include "sagmill/dem/simulation.hpp"
 
@@ -30,6 +32,43 @@ void for_each_chunk(std::size_t n, F&& f) {
     const std::size_t begin = static_cast<std::size_t>(c) * kChunk;
     const std::size_t end = begin + kChunk < n ? begin + kChunk : n;
     f(static_cast<std::size_t>(c), begin, end);
+  }
+}
+
+/// As for_each_chunk (each thread one contiguous block of chunks, so no two threads write
+/// the same cache lines), but the blocks hold equal shares of cost(chunk) instead of equal
+/// numbers of chunks: in a drum the dense charge sits on one side, and equal particle
+/// counts gave one thread 60 % of the pair work.
+template <class Cost, class F>
+void for_each_chunk_weighted(std::size_t n, Cost&& cost, F&& f) {
+  const std::size_t chunks = chunk_count(n);
+  auto run = [&](std::size_t c) {
+    const std::size_t begin = c * kChunk;
+    const std::size_t end = begin + kChunk < n ? begin + kChunk : n;
+    f(c, begin, end);
+  };
+  if (static_cast<long>(n) < kParallelMin || omp_get_max_threads() == 1) {
+    for (std::size_t c = 0; c < chunks; ++c)
+      run(c);
+    return;
+  }
+  std::vector<double> prefix(chunks + 1, 0.0);
+  for (std::size_t c = 0; c < chunks; ++c)
+    prefix[c + 1] = prefix[c] + cost(c);
+#pragma omp parallel
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    // This thread's block: the chunks whose cost prefix starts in its share.
+    auto first_at = [&](std::size_t k) {
+      const double target = prefix[chunks] * static_cast<double>(k) / static_cast<double>(nt);
+      return static_cast<std::size_t>(std::lower_bound(prefix.begin(), prefix.end() - 1, target) -
+                                      prefix.begin());
+    };
+    const std::size_t cb = t == 0 ? 0 : first_at(t);
+    const std::size_t ce = t + 1 == nt ? chunks : first_at(t + 1);
+    for (std::size_t c = cb; c < ce; ++c)
+      run(c);
   }
 }
 

@@ -19,6 +19,7 @@ using detail::chunk_count;
 using detail::deterministic_sum;
 using detail::for_each_chunk;
 using detail::for_each_chunk_balanced;
+using detail::for_each_chunk_weighted;
 using detail::pair_force_pass;
 using detail::PairPass;
 using detail::TouchList;
@@ -283,6 +284,9 @@ void Simulation::compute_forces(double dt_history, double kick, bool drift) {
   const bool lazy = drift && !hook_;
   const std::size_t chunks = chunk_count(p_.size());
   faults_.assign(chunks, Fault{});
+  // Last pass's contacts per chunk weigh the next pair pass's split between threads.
+  chunk_weight_contacts_.swap(chunk_contacts_);
+  chunk_weight_contacts_.resize(chunks, 0);
   chunk_contacts_.assign(chunks, 0);
   chunk_moved2_.assign(chunks, 0.0);
   wall_count_.resize(p_.size());
@@ -363,7 +367,16 @@ std::string Simulation::overlap_fault(std::size_t i, const std::string& other, d
 template <RollingKind kRolling>
 void Simulation::pair_forces(double dt) {
   // dt by value: captured by reference it was reloaded through two pointers per contact.
-  for_each_chunk(p_.size(), [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
+  // Cost of a chunk: its listed pairs, its touching pairs (several times dearer) and its
+  // particles. Only the split between threads depends on it, never a result.
+  const std::uint32_t* slots = nl_.offsets.data();
+  const std::size_t n = p_.size();
+  auto cost = [&](std::size_t c) {
+    const std::size_t b = c * detail::kChunk, e = std::min(n, b + detail::kChunk);
+    return static_cast<double>(slots[e] - slots[b]) +
+           4.0 * static_cast<double>(chunk_weight_contacts_[c]) + 3.0 * static_cast<double>(e - b);
+  };
+  for_each_chunk_weighted(n, cost, [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
     // Everything the loop reads is a local of the chunk: through the lambda's captured
     // references the compiler must reload each pointer after every store (the byte-wide
     // `touching` store may alias anything), which cost ~15 % of the pair pass.
