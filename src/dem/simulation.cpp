@@ -208,6 +208,7 @@ void Simulation::update_wall_reach() {
   // The reference positions are the centres at the last build, which a checkpoint keeps,
   // so a restored run recomputes exactly the same masks.
   const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
+  chunk_reachable_.assign(chunk_count(n), walls_.size() > 64 ? detail::kChunk : 0);
   for (std::size_t w = 0; w < walls_.size() && w < 64; ++w) {
     reach_scratch_.assign(n, 0);
     walls_[w]->mark_reachable(n, x0, y0, z0, p_.radius.data(), skin_, reach_scratch_.data());
@@ -216,6 +217,8 @@ void Simulation::update_wall_reach() {
       if (reach_scratch_[i] != 0) wall_reach_[i] |= bit;
     }
   }
+  for (std::size_t i = 0; i < n; ++i)
+    chunk_reachable_[i / detail::kChunk] += wall_reach_[i] != 0 ? 1 : 0;
 }
 
 void Simulation::pack_all() {
@@ -558,7 +561,16 @@ template <RollingKind kRolling>
 template <RollingKind kRolling>
 void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
   const bool many_walls = walls_.size() > 64;
-  for_each_chunk_balanced(p_.size(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+  // Static blocks (each core reads what it wrote in the pair pass) of equal cost: reactions
+  // to add, particles, and the wall calls of spheres a wall can reach (dear for the mesh).
+  const std::uint32_t* partner_at = nl_.partner_offsets.data();
+  const std::size_t n = p_.size();
+  auto cost = [&](std::size_t c) {
+    const std::size_t b = c * detail::kChunk, e = std::min(n, b + detail::kChunk);
+    return static_cast<double>(partner_at[e] - partner_at[b]) + 3.0 * static_cast<double>(e - b) +
+           20.0 * static_cast<double>(c < chunk_reachable_.size() ? chunk_reachable_[c] : 0);
+  };
+  for_each_chunk_weighted(n, cost, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     // Locals, not captured references, for the same reason as in pair_forces; the rare
     // wall contacts live in wall_forces so that this loop keeps its registers.
     const Vec3 g = settings_.gravity;

@@ -240,6 +240,7 @@ class Simulation {
   // asked.
   std::vector<std::uint64_t> wall_reach_;
   std::vector<std::uint8_t> reach_scratch_;
+  std::vector<std::size_t> chunk_reachable_;  // per chunk: spheres some wall can reach
   std::vector<std::vector<WallEntry>> wall_chunk_out_;
   std::vector<std::uint32_t> chunk_base_;  // first wall entry of each chunk
   std::vector<WallLoad> chunk_loads_;      // per chunk and wall: partial loads
