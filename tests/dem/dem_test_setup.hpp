@@ -1,5 +1,10 @@
 #pragma once
 // Shared set-up of the DEM tests: the paper's Table 1 materials with chosen pair values.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
 #include "sagmill/dem/material.hpp"
 #include "sagmill/dem/simulation.hpp"
 
@@ -34,6 +39,32 @@ inline SimulationSettings no_gravity(const std::string& rolling = "none") {
   s.gravity = {0.0, 0.0, 0.0};
   s.model.rolling = rolling;
   return s;
+}
+
+/// Every byte of the particle state equal: positions, velocities, angular velocities,
+/// forces, torques, ids, in index order.
+inline void expect_same_particle_bytes(const ParticleData& a, const ParticleData& b,
+                                       const std::string& what = "") {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  const std::size_t bytes = a.size() * sizeof(double);
+  for (const auto& [u, v] : {std::pair{&a.x, &b.x},
+                             {&a.y, &b.y},
+                             {&a.z, &b.z},
+                             {&a.vx, &b.vx},
+                             {&a.vy, &b.vy},
+                             {&a.vz, &b.vz},
+                             {&a.wx, &b.wx},
+                             {&a.wy, &b.wy},
+                             {&a.wz, &b.wz},
+                             {&a.fx, &b.fx},
+                             {&a.fy, &b.fy},
+                             {&a.fz, &b.fz},
+                             {&a.tx, &b.tx},
+                             {&a.ty, &b.ty},
+                             {&a.tz, &b.tz}}) {
+    EXPECT_EQ(std::memcmp(u->data(), v->data(), bytes), 0) << what;
+  }
+  EXPECT_EQ(std::memcmp(a.id.data(), b.id.data(), a.size() * sizeof(std::uint64_t)), 0) << what;
 }
 
 }  // namespace sagmill::dem::test

@@ -51,27 +51,7 @@ std::unique_ptr<Simulation> drum(const std::string& rolling, bool particles) {
 }
 
 void expect_same_state(const Simulation& a, const Simulation& b) {
-  const ParticleData &p = a.particles(), &q = b.particles();
-  ASSERT_EQ(p.size(), q.size());
-  const std::size_t bytes = p.size() * sizeof(double);
-  for (const auto& [u, v] : {std::pair{&p.x, &q.x},
-                             {&p.y, &q.y},
-                             {&p.z, &q.z},
-                             {&p.vx, &q.vx},
-                             {&p.vy, &q.vy},
-                             {&p.vz, &q.vz},
-                             {&p.wx, &q.wx},
-                             {&p.wy, &q.wy},
-                             {&p.wz, &q.wz},
-                             {&p.fx, &q.fx},
-                             {&p.fy, &q.fy},
-                             {&p.fz, &q.fz},
-                             {&p.tx, &q.tx},
-                             {&p.ty, &q.ty},
-                             {&p.tz, &q.tz}}) {
-    EXPECT_EQ(std::memcmp(u->data(), v->data(), bytes), 0);
-  }
-  EXPECT_EQ(std::memcmp(p.id.data(), q.id.data(), p.size() * sizeof(std::uint64_t)), 0);
+  expect_same_particle_bytes(a.particles(), b.particles());
   for (std::size_t w = 0; w < a.wall_count(); ++w) {
     EXPECT_EQ(std::memcmp(&a.wall_load(w), &b.wall_load(w), sizeof(WallLoad)), 0) << w;
   }

@@ -375,21 +375,7 @@ TEST(Determinism, BitIdenticalForOneAndTwoThreads) {
     const auto one = run(1, rolling);
     const auto two = run(2, rolling);
     omp_set_num_threads(omp_get_num_procs());
-    const ParticleData &a = one->particles(), &b = two->particles();
-    ASSERT_EQ(a.size(), b.size());
-    const std::size_t bytes = a.size() * sizeof(double);
-    for (const auto& [va, vb] : {std::pair{&a.x, &b.x},
-                                 {&a.y, &b.y},
-                                 {&a.z, &b.z},
-                                 {&a.vx, &b.vx},
-                                 {&a.vy, &b.vy},
-                                 {&a.vz, &b.vz},
-                                 {&a.wx, &b.wx},
-                                 {&a.wy, &b.wy},
-                                 {&a.wz, &b.wz}}) {
-      EXPECT_EQ(std::memcmp(va->data(), vb->data(), bytes), 0) << rolling;
-    }
-    EXPECT_EQ(std::memcmp(a.id.data(), b.id.data(), a.size() * sizeof(std::uint64_t)), 0);
+    expect_same_particle_bytes(one->particles(), two->particles(), rolling);
     EXPECT_EQ(std::memcmp(&one->wall_load(0), &two->wall_load(0), sizeof(WallLoad)), 0);
     EXPECT_EQ(one->kinetic_energy(), two->kinetic_energy());
     EXPECT_GT(one->contact_count(), 1000u);

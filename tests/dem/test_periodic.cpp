@@ -258,28 +258,8 @@ TEST(PeriodicZ, BitIdenticalForOneAndTwoThreads) {
     two->step(200);
     omp_set_num_threads(omp_get_num_procs());
     EXPECT_GT(one->reorders(), 1u);
-    const ParticleData &a = one->particles(), &b = two->particles();
-    ASSERT_EQ(a.size(), b.size());
-    ASSERT_GT(a.size(), kSerialBelow);
-    const std::size_t bytes = a.size() * sizeof(double);
-    for (const auto& [va, vb] : {std::pair{&a.x, &b.x},
-                                 {&a.y, &b.y},
-                                 {&a.z, &b.z},
-                                 {&a.vx, &b.vx},
-                                 {&a.vy, &b.vy},
-                                 {&a.vz, &b.vz},
-                                 {&a.wx, &b.wx},
-                                 {&a.wy, &b.wy},
-                                 {&a.wz, &b.wz},
-                                 {&a.fx, &b.fx},
-                                 {&a.fy, &b.fy},
-                                 {&a.fz, &b.fz},
-                                 {&a.tx, &b.tx},
-                                 {&a.ty, &b.ty},
-                                 {&a.tz, &b.tz}}) {
-      EXPECT_EQ(std::memcmp(va->data(), vb->data(), bytes), 0);
-    }
-    EXPECT_EQ(std::memcmp(a.id.data(), b.id.data(), a.size() * sizeof(std::uint64_t)), 0);
+    ASSERT_GT(one->particles().size(), kSerialBelow);
+    expect_same_particle_bytes(one->particles(), two->particles(), rolling);
     EXPECT_EQ(one->contact_count(), two->contact_count());
   }
 }
@@ -358,30 +338,14 @@ TEST(PeriodicZ, ResumedPeriodicRunIsBitIdenticalToAnUninterruptedOne) {
   auto resumed = make(false, true);
   resumed->restore_state(sagmill::io::CheckpointFile::parse(bytes, "test"));
   resumed->step(n2);
-  const ParticleData &a = whole->particles(), &b = resumed->particles();
-  ASSERT_EQ(a.size(), b.size());
-  const std::size_t nb = a.size() * sizeof(double);
-  for (const auto& [u, v] : {std::pair{&a.x, &b.x},
-                             {&a.y, &b.y},
-                             {&a.z, &b.z},
-                             {&a.vx, &b.vx},
-                             {&a.vy, &b.vy},
-                             {&a.vz, &b.vz},
-                             {&a.wx, &b.wx},
-                             {&a.wy, &b.wy},
-                             {&a.wz, &b.wz},
-                             {&a.fx, &b.fx},
-                             {&a.fy, &b.fy},
-                             {&a.fz, &b.fz}}) {
-    EXPECT_EQ(std::memcmp(u->data(), v->data(), nb), 0);
-  }
+  expect_same_particle_bytes(whole->particles(), resumed->particles());
   EXPECT_EQ(std::memcmp(&whole->wall_load(0), &resumed->wall_load(0), sizeof(WallLoad)), 0);
   EXPECT_EQ(whole->neighbor_rebuilds(), resumed->neighbor_rebuilds());
   EXPECT_GT(whole->neighbor_rebuilds(), 3u);
   EXPECT_GT(whole->contact_count(), 100u);
   // Every particle drifted ~0.5 m along z in a 0.3 m period: the run really wrapped.
   const double* ref = whole->neighbor_list().reference_z();
-  for (std::size_t i = 0; i < a.size(); ++i) {
+  for (std::size_t i = 0; i < whole->particles().size(); ++i) {
     EXPECT_GE(ref[i], -0.15);
     EXPECT_LT(ref[i], 0.15);
   }
