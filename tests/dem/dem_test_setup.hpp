@@ -7,6 +7,7 @@
 
 #include "sagmill/dem/material.hpp"
 #include "sagmill/dem/simulation.hpp"
+#include "sagmill/io/checkpoint_file.hpp"
 
 namespace sagmill::dem::test {
 
@@ -39,6 +40,13 @@ inline SimulationSettings no_gravity(const std::string& rolling = "none") {
   s.gravity = {0.0, 0.0, 0.0};
   s.model.rolling = rolling;
   return s;
+}
+
+/// The complete state of `sim` as checkpoint bytes (Simulation::save_state, serialised).
+inline std::string checkpoint_bytes(const Simulation& sim) {
+  io::CheckpointFile file;
+  sim.save_state(file);
+  return file.serialize();
 }
 
 /// Every byte of the particle state equal: positions, velocities, angular velocities,

@@ -1,9 +1,12 @@
 #pragma once
 // Small mills for the tests: a Φ1 × 0.3 m drum with 8 lifters of 50 mm, 40 mm ore.
 #include <cmath>
+#include <filesystem>
+#include <string>
 
 #include "dem_test_setup.hpp"
 #include "sagmill/dem/mill.hpp"
+#include "sagmill/io/config.hpp"
 
 namespace sagmill::dem::test {
 
@@ -22,6 +25,14 @@ inline MillSpec small_mill(std::size_t ore = 150, double mu = 0.5) {
   s.charge.settle_max_time_s = 5.0;
   s.materials = table1(pair(0.5, mu, 0.05));
   s.simulation.model.rolling = "cdt";
+  return s;
+}
+
+/// A MillSpec read from TOML text the way the apps read a config (unknown keys refused).
+inline MillSpec spec_from(const std::string& text) {
+  const io::Config cfg = io::Config::parse(text, "test.toml");
+  MillSpec s = read_mill_spec(cfg.root(), std::filesystem::current_path());
+  cfg.reject_unknown_keys();
   return s;
 }
 

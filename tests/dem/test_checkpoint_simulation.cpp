@@ -71,9 +71,7 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
 
     auto first = drum(rolling, true);
     first->step(n1);
-    sagmill::io::CheckpointFile file;
-    first->save_state(file);
-    const std::string bytes = file.serialize();
+    const std::string bytes = checkpoint_bytes(*first);
     first.reset();
 
     auto resumed = drum(rolling, false);
@@ -91,9 +89,7 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
 TEST(Checkpoint, ACorruptOrForeignStateIsRefused) {
   auto sim = drum("cdt", true);
   sim->step(50);
-  sagmill::io::CheckpointFile file;
-  sim->save_state(file);
-  std::string bytes = file.serialize();
+  const std::string bytes = checkpoint_bytes(*sim);
   std::string bad = bytes;
   bad[bad.size() / 2] ^= 0x5a;
   EXPECT_THROW(sagmill::io::CheckpointFile::parse(bad, "test"), sagmill::InputError);

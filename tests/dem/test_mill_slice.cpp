@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "mill_test_util.hpp"
 #include "sagmill/dem/mill.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
@@ -15,12 +16,7 @@
 namespace sagmill::dem {
 namespace {
 
-MillSpec spec_from(const std::string& text) {
-  const io::Config cfg = io::Config::parse(text, "test.toml");
-  MillSpec s = read_mill_spec(cfg.root(), std::filesystem::current_path());
-  cfg.reject_unknown_keys();
-  return s;
-}
+using test::spec_from;
 
 std::string error_of(const std::string& text) {
   try {

@@ -332,9 +332,7 @@ TEST(PeriodicZ, ResumedPeriodicRunIsBitIdenticalToAnUninterruptedOne) {
   whole->step(n1 + n2);
   auto first = make(true, true);
   first->step(n1);
-  sagmill::io::CheckpointFile file;
-  first->save_state(file);
-  const std::string bytes = file.serialize();
+  const std::string bytes = checkpoint_bytes(*first);
   auto resumed = make(false, true);
   resumed->restore_state(sagmill::io::CheckpointFile::parse(bytes, "test"));
   resumed->step(n2);
