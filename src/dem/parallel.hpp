@@ -39,8 +39,9 @@ void for_each_chunk(std::size_t n, F&& f) {
 /// the same cache lines), but the blocks hold equal shares of cost(chunk) instead of equal
 /// numbers of chunks: in a drum the dense charge sits on one side, and equal particle
 /// counts gave one thread 60 % of the pair work.
+/// `prefix` is the caller's scratch (kept between calls: no allocation per pass).
 template <class Cost, class F>
-void for_each_chunk_weighted(std::size_t n, Cost&& cost, F&& f) {
+void for_each_chunk_weighted(std::size_t n, std::vector<double>& prefix, Cost&& cost, F&& f) {
   const std::size_t chunks = chunk_count(n);
   auto run = [&](std::size_t c) {
     const std::size_t begin = c * kChunk;
@@ -52,7 +53,7 @@ void for_each_chunk_weighted(std::size_t n, Cost&& cost, F&& f) {
       run(c);
     return;
   }
-  std::vector<double> prefix(chunks + 1, 0.0);
+  prefix.assign(chunks + 1, 0.0);
   for (std::size_t c = 0; c < chunks; ++c)
     prefix[c + 1] = prefix[c] + cost(c);
 #pragma omp parallel

@@ -379,114 +379,116 @@ void Simulation::pair_forces(double dt) {
     return static_cast<double>(slots[e] - slots[b]) +
            4.0 * static_cast<double>(chunk_weight_contacts_[c]) + 3.0 * static_cast<double>(e - b);
   };
-  for_each_chunk_weighted(n, cost, [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
-    // Everything the loop reads is a local of the chunk: through the lambda's captured
-    // references the compiler must reload each pointer after every store (the byte-wide
-    // `touching` store may alias anything), which cost ~15 % of the pair pass.
-    const PairCoefficients* table = model_.table();
-    const std::size_t nm = model_.material_count();
-    const bool record = record_impacts_;
-    const double max_ov = settings_.max_overlap_fraction;
-    const std::uint32_t* off = nl_.offsets.data();
-    const std::uint32_t* nbr = nl_.neighbors.data();
-    Spring* shear = nl_.shear.data();
-    Spring* roll = nl_.roll.data();  // empty unless EPSD
-    std::uint8_t* touching = nl_.touching.data();
-    PairReaction* reaction = nl_.reaction.data();
-    const std::uint32_t* reaction_index = nl_.reaction_index.data();
-    const KernelPos* pos = kpos_.data();
-    const std::size_t nslots = nl_.pair_count();
-    constexpr std::size_t kPrefetch = 8;
-    const KernelDyn* dyn = kdyn_.data();
-    const std::int32_t* mat = p_.material.data();
-    double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
-    double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
-    const PeriodicZ pz = settings_.periodic_z;  // minimum image in z (off: one predicted branch)
-    const bool periodic = pz.enabled;
-    std::size_t contacts = 0;
-    // Each particle's force and torque are summed in memory, contact by contact in slot
-    // order (the order a register sum would take), so that the contacts of different
-    // particles can share the force pass's two lanes.
-    for (std::size_t i = begin; i < end; ++i) {
-      fx[i] = fy[i] = fz[i] = 0.0;
-      tx[i] = ty[i] = tz[i] = 0.0;
-    }
-    // The chunk's slots alternate between two passes: the geometry pass finds up to
-    // kTouchBlock touching pairs (and clears the history of those that stopped touching),
-    // the force pass evaluates the contact law on that compact list, two pairs at a time.
-    const PairPass<KernelPos, KernelDyn> pass{pos,
-                                              dyn,
-                                              mat,
-                                              table,
-                                              nm,
-                                              shear,
-                                              roll,
-                                              reaction,
-                                              reaction_index,
-                                              touching,
-                                              {fx, fy, fz, tx, ty, tz},
-                                              dt,
-                                              record ? &impacts_[chunk] : nullptr};
-    // The chunk's first pair (in slot order) whose overlap is beyond the limit.
-    const auto report_overlap = [&](const TouchList& touch) {
-      for (std::uint32_t q = 0; q < touch.size && faults_[chunk].what.empty(); ++q) {
-        const double ri = pos[touch.i[q]].r, rj = pos[touch.j[q]].r;
-        const double overlap = (ri + rj) - touch.r[q], r_min = std::min(ri, rj);
-        if (overlap > max_ov * r_min) {
-          faults_[chunk].what = overlap_fault(
-              touch.i[q], "particle id " + std::to_string(p_.id[touch.j[q]]), overlap, r_min);
+  for_each_chunk_weighted(
+      n, cost_prefix_, cost, [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
+        // Everything the loop reads is a local of the chunk: through the lambda's captured
+        // references the compiler must reload each pointer after every store (the byte-wide
+        // `touching` store may alias anything), which cost ~15 % of the pair pass.
+        const PairCoefficients* table = model_.table();
+        const std::size_t nm = model_.material_count();
+        const bool record = record_impacts_;
+        const double max_ov = settings_.max_overlap_fraction;
+        const std::uint32_t* off = nl_.offsets.data();
+        const std::uint32_t* nbr = nl_.neighbors.data();
+        Spring* shear = nl_.shear.data();
+        Spring* roll = nl_.roll.data();  // empty unless EPSD
+        std::uint8_t* touching = nl_.touching.data();
+        PairReaction* reaction = nl_.reaction.data();
+        const std::uint32_t* reaction_index = nl_.reaction_index.data();
+        const KernelPos* pos = kpos_.data();
+        const std::size_t nslots = nl_.pair_count();
+        constexpr std::size_t kPrefetch = 8;
+        const KernelDyn* dyn = kdyn_.data();
+        const std::int32_t* mat = p_.material.data();
+        double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
+        double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
+        const PeriodicZ pz =
+            settings_.periodic_z;  // minimum image in z (off: one predicted branch)
+        const bool periodic = pz.enabled;
+        std::size_t contacts = 0;
+        // Each particle's force and torque are summed in memory, contact by contact in slot
+        // order (the order a register sum would take), so that the contacts of different
+        // particles can share the force pass's two lanes.
+        for (std::size_t i = begin; i < end; ++i) {
+          fx[i] = fy[i] = fz[i] = 0.0;
+          tx[i] = ty[i] = tz[i] = 0.0;
         }
-      }
-    };
-    const std::uint32_t s_stop = off[end];
-    std::uint32_t s = off[begin];
-    std::size_t i = begin;            // owner of slot s
-    std::uint32_t next = off[i + 1];  // i's slots end here
-    KernelPos pi = pos[i];            // (a copy: few registers are live in this pass)
-    while (s < s_stop) {
-      TouchList touch;
-      double worst_excess = -1.0;  // max over the block of overlap - limit
-      for (; s < s_stop && !touch.full(); ++s) {
-        while (s == next) {  // (a particle without slots is skipped)
-          next = off[++i + 1];
-          pi = pos[i];
-        }
-        // Partners of particles a few slots ahead are not in cache yet at 1e5+ particles:
-        // fetch them while this block is being computed.
-        if (s + kPrefetch < nslots) __builtin_prefetch(&pos[nbr[s + kPrefetch]]);
-        const std::uint32_t j = nbr[s];
-        const KernelPos& pj = pos[j];
-        Vec3 d{pi.x - pj.x, pi.y - pj.y, pi.z - pj.z};
-        if (periodic) d.z = pz.image(d.z);
-        const double cut = pi.r + pj.r;
-        const double r2 = norm2(d);
-        if (r2 >= cut * cut) {
-          if (touching[s]) {
-            shear[s] = Spring{};
-            if constexpr (kRolling == RollingKind::epsd) roll[s] = Spring{};
-            reaction[reaction_index[s]] = PairReaction{};
-            touching[s] = 0;
+        // The chunk's slots alternate between two passes: the geometry pass finds up to
+        // kTouchBlock touching pairs (and clears the history of those that stopped touching),
+        // the force pass evaluates the contact law on that compact list, two pairs at a time.
+        const PairPass<KernelPos, KernelDyn> pass{pos,
+                                                  dyn,
+                                                  mat,
+                                                  table,
+                                                  nm,
+                                                  shear,
+                                                  roll,
+                                                  reaction,
+                                                  reaction_index,
+                                                  touching,
+                                                  {fx, fy, fz, tx, ty, tz},
+                                                  dt,
+                                                  record ? &impacts_[chunk] : nullptr};
+        // The chunk's first pair (in slot order) whose overlap is beyond the limit.
+        const auto report_overlap = [&](const TouchList& touch) {
+          for (std::uint32_t q = 0; q < touch.size && faults_[chunk].what.empty(); ++q) {
+            const double ri = pos[touch.i[q]].r, rj = pos[touch.j[q]].r;
+            const double overlap = (ri + rj) - touch.r[q], r_min = std::min(ri, rj);
+            if (overlap > max_ov * r_min) {
+              faults_[chunk].what = overlap_fault(
+                  touch.i[q], "particle id " + std::to_string(p_.id[touch.j[q]]), overlap, r_min);
+            }
           }
-          continue;
+        };
+        const std::uint32_t s_stop = off[end];
+        std::uint32_t s = off[begin];
+        std::size_t i = begin;            // owner of slot s
+        std::uint32_t next = off[i + 1];  // i's slots end here
+        KernelPos pi = pos[i];            // (a copy: few registers are live in this pass)
+        while (s < s_stop) {
+          TouchList touch;
+          double worst_excess = -1.0;  // max over the block of overlap - limit
+          for (; s < s_stop && !touch.full(); ++s) {
+            while (s == next) {  // (a particle without slots is skipped)
+              next = off[++i + 1];
+              pi = pos[i];
+            }
+            // Partners of particles a few slots ahead are not in cache yet at 1e5+ particles:
+            // fetch them while this block is being computed.
+            if (s + kPrefetch < nslots) __builtin_prefetch(&pos[nbr[s + kPrefetch]]);
+            const std::uint32_t j = nbr[s];
+            const KernelPos& pj = pos[j];
+            Vec3 d{pi.x - pj.x, pi.y - pj.y, pi.z - pj.z};
+            if (periodic) d.z = pz.image(d.z);
+            const double cut = pi.r + pj.r;
+            const double r2 = norm2(d);
+            if (r2 >= cut * cut) {
+              if (touching[s]) {
+                shear[s] = Spring{};
+                if constexpr (kRolling == RollingKind::epsd) roll[s] = Spring{};
+                reaction[reaction_index[s]] = PairReaction{};
+                touching[s] = 0;
+              }
+              continue;
+            }
+            // What the force pass will read of a touching pair, fetched now: it comes up to
+            // kTouchBlock pairs later.
+            __builtin_prefetch(&dyn[j]);
+            __builtin_prefetch(&reaction[reaction_index[s]], 1);
+            const double r = std::sqrt(r2);
+            const Vec3 n = d * (1.0 / r);
+            touch.push(s, static_cast<std::uint32_t>(i), j, r, n);
+            // The overlap limit is checked after the loop, and only if some pair exceeds it: a
+            // possible call in here would make every value live across it spill.
+            worst_excess = std::max(worst_excess, (cut - r) - max_ov * std::min(pi.r, pj.r));
+          }
+          if (worst_excess > 0.0) report_overlap(touch);
+          touch.pad();
+          pair_force_pass<kRolling>(touch, pass);
+          contacts += touch.size;
         }
-        // What the force pass will read of a touching pair, fetched now: it comes up to
-        // kTouchBlock pairs later.
-        __builtin_prefetch(&dyn[j]);
-        __builtin_prefetch(&reaction[reaction_index[s]], 1);
-        const double r = std::sqrt(r2);
-        const Vec3 n = d * (1.0 / r);
-        touch.push(s, static_cast<std::uint32_t>(i), j, r, n);
-        // The overlap limit is checked after the loop, and only if some pair exceeds it: a
-        // possible call in here would make every value live across it spill.
-        worst_excess = std::max(worst_excess, (cut - r) - max_ov * std::min(pi.r, pj.r));
-      }
-      if (worst_excess > 0.0) report_overlap(touch);
-      touch.pad();
-      pair_force_pass<kRolling>(touch, pass);
-      contacts += touch.size;
-    }
-    chunk_contacts_[chunk] = contacts;
-  });
+        chunk_contacts_[chunk] = contacts;
+      });
 }
 
 // Out of line: most particles touch no wall, and inlined this would crowd the gather loop.
@@ -570,79 +572,80 @@ void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
     return static_cast<double>(partner_at[e] - partner_at[b]) + 3.0 * static_cast<double>(e - b) +
            20.0 * static_cast<double>(c < chunk_reachable_.size() ? chunk_reachable_[c] : 0);
   };
-  for_each_chunk_weighted(n, cost, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
-    // Locals, not captured references, for the same reason as in pair_forces; the rare
-    // wall contacts live in wall_forces so that this loop keeps its registers.
-    const Vec3 g = settings_.gravity;
-    const double step = dt_, half_kick = kick;
-    const bool drift_too = drift;
-    // Between the steps of one step(n) call nothing reads the SoA state or the total
-    // forces unless a hook is set: skip those stores (120 bytes per particle-step of memory
-    // traffic); sync_soa() restores them before a rebuild, and the last step stores all.
-    const bool store = !lazy;
-    const std::uint32_t* poff = nl_.partner_offsets.data();
-    const PairReaction* reaction = nl_.reaction.data();
-    const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
-    const std::uint64_t* wall_reach = wall_reach_.data();
-    std::uint32_t* wall_count = wall_count_.data();
-    double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
-    double *vx = p_.vx.data(), *vy = p_.vy.data(), *vz = p_.vz.data();
-    double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
-    double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
-    double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
-    KernelPos* kpos = kpos_.data();
-    KernelDyn* kdyn = kdyn_.data();
-    Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-    double moved2 = 0.0;
-    wall_chunk_out_[chunk].clear();
-    for (std::size_t i = begin; i < end; ++i) {
-      Vec3 f{fx[i], fy[i], fz[i]}, t{tx[i], ty[i], tz[i]};
-      for (std::uint32_t k = poff[i]; k < poff[i + 1]; ++k) {
-        f += Vec3{reaction[k].f[0], reaction[k].f[1], reaction[k].f[2]};
-        t += Vec3{reaction[k].t[0], reaction[k].t[1], reaction[k].t[2]};
-      }
-      if (wall_reach[i] != 0 || many_walls) {
-        wall_forces<kRolling>(chunk, i, dt, sc, f, t);
-      } else {
-        wall_count[i] = 0;
-      }
-      // The state comes from the packed copies (the same values as the SoA arrays, two
-      // cache-line streams instead of twelve: at 1e5+ particles the prefetcher cannot
-      // follow that many), is updated in registers and stored once.
-      const KernelPos pk = kpos[i];
-      const KernelDyn dk = kdyn[i];
-      const double ri = pk.r, mi = dk.m, ii = dk.inertia;
-      f += g * mi;
-      if (store) {
-        fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
-        tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
-      }
-      const double a = half_kick / mi, b = half_kick / ii;
-      const Vec3 xi{pk.x, pk.y, pk.z};
-      Vec3 v{dk.vx, dk.vy, dk.vz}, w{dk.wx, dk.wy, dk.wz};
-      if (half_kick > 0.0) {
-        v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
-        w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
-      }
-      if (!(finite(xi) && finite(v) && finite(w))) non_finite_fault(chunk, i, v, w);
-      if (drift_too) {
-        v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
-        w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
-        const Vec3 xn{xi.x + step * v.x, xi.y + step * v.y, xi.z + step * v.z};
-        if (store) x[i] = xn.x, y[i] = xn.y, z[i] = xn.z;
-        kpos[i] = {xn.x, xn.y, xn.z, ri};
-        kdyn[i] = {v.x, v.y, v.z, mi, w.x, w.y, w.z, ii};
-        const double dx = xn.x - x0[i], dy = xn.y - y0[i], dz = xn.z - z0[i];
-        moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
-      }
-      if (store) {
-        if (!drift_too) x[i] = xi.x, y[i] = xi.y, z[i] = xi.z;  // stale after lazy steps
-        vx[i] = v.x, vy[i] = v.y, vz[i] = v.z;
-        wx[i] = w.x, wy[i] = w.y, wz[i] = w.z;
-      }
-    }
-    chunk_moved2_[chunk] = moved2;
-  });
+  for_each_chunk_weighted(
+      n, cost_prefix_, cost, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+        // Locals, not captured references, for the same reason as in pair_forces; the rare
+        // wall contacts live in wall_forces so that this loop keeps its registers.
+        const Vec3 g = settings_.gravity;
+        const double step = dt_, half_kick = kick;
+        const bool drift_too = drift;
+        // Between the steps of one step(n) call nothing reads the SoA state or the total
+        // forces unless a hook is set: skip those stores (120 bytes per particle-step of memory
+        // traffic); sync_soa() restores them before a rebuild, and the last step stores all.
+        const bool store = !lazy;
+        const std::uint32_t* poff = nl_.partner_offsets.data();
+        const PairReaction* reaction = nl_.reaction.data();
+        const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
+        const std::uint64_t* wall_reach = wall_reach_.data();
+        std::uint32_t* wall_count = wall_count_.data();
+        double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
+        double *vx = p_.vx.data(), *vy = p_.vy.data(), *vz = p_.vz.data();
+        double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
+        double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
+        double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
+        KernelPos* kpos = kpos_.data();
+        KernelDyn* kdyn = kdyn_.data();
+        Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+        double moved2 = 0.0;
+        wall_chunk_out_[chunk].clear();
+        for (std::size_t i = begin; i < end; ++i) {
+          Vec3 f{fx[i], fy[i], fz[i]}, t{tx[i], ty[i], tz[i]};
+          for (std::uint32_t k = poff[i]; k < poff[i + 1]; ++k) {
+            f += Vec3{reaction[k].f[0], reaction[k].f[1], reaction[k].f[2]};
+            t += Vec3{reaction[k].t[0], reaction[k].t[1], reaction[k].t[2]};
+          }
+          if (wall_reach[i] != 0 || many_walls) {
+            wall_forces<kRolling>(chunk, i, dt, sc, f, t);
+          } else {
+            wall_count[i] = 0;
+          }
+          // The state comes from the packed copies (the same values as the SoA arrays, two
+          // cache-line streams instead of twelve: at 1e5+ particles the prefetcher cannot
+          // follow that many), is updated in registers and stored once.
+          const KernelPos pk = kpos[i];
+          const KernelDyn dk = kdyn[i];
+          const double ri = pk.r, mi = dk.m, ii = dk.inertia;
+          f += g * mi;
+          if (store) {
+            fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+            tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
+          }
+          const double a = half_kick / mi, b = half_kick / ii;
+          const Vec3 xi{pk.x, pk.y, pk.z};
+          Vec3 v{dk.vx, dk.vy, dk.vz}, w{dk.wx, dk.wy, dk.wz};
+          if (half_kick > 0.0) {
+            v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
+            w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
+          }
+          if (!(finite(xi) && finite(v) && finite(w))) non_finite_fault(chunk, i, v, w);
+          if (drift_too) {
+            v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
+            w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
+            const Vec3 xn{xi.x + step * v.x, xi.y + step * v.y, xi.z + step * v.z};
+            if (store) x[i] = xn.x, y[i] = xn.y, z[i] = xn.z;
+            kpos[i] = {xn.x, xn.y, xn.z, ri};
+            kdyn[i] = {v.x, v.y, v.z, mi, w.x, w.y, w.z, ii};
+            const double dx = xn.x - x0[i], dy = xn.y - y0[i], dz = xn.z - z0[i];
+            moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
+          }
+          if (store) {
+            if (!drift_too) x[i] = xi.x, y[i] = xi.y, z[i] = xi.z;  // stale after lazy steps
+            vx[i] = v.x, vy[i] = v.y, vz[i] = v.z;
+            wx[i] = w.x, wy[i] = w.y, wz[i] = w.z;
+          }
+        }
+        chunk_moved2_[chunk] = moved2;
+      });
 }
 
 void Simulation::non_finite_fault(std::size_t chunk, std::size_t i, const Vec3& v, const Vec3& w) {

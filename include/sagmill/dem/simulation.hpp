@@ -249,6 +249,7 @@ class Simulation {
   std::vector<Fault> faults_;  // per chunk: the first fault found in it
   std::vector<std::size_t> chunk_contacts_;
   std::vector<std::size_t> chunk_weight_contacts_;  // the previous pass's, for load balance
+  std::vector<double> cost_prefix_;                 // scratch of for_each_chunk_weighted
   std::vector<double> chunk_moved2_;  // per chunk: largest squared move since the build
 
   bool initialized_ = false;
