@@ -31,20 +31,27 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   skin_ = std::max(skin, 0.0);
   allowance_ = options_.rotation_allowance_m >= 0.0 ? options_.rotation_allowance_m : skin_;
   theta_at_rebuild_ = motion_.angle();
+  // Drum-frame motion of a centre until the next rebuild, and the slack of a new cache.
+  const double bound = skin_ + allowance_;
+  const double extra = options_.persistence_m >= 0.0 ? options_.persistence_m : 0.125 * skin_;
+  old_offset_.swap(offset_);
+  old_ids_.swap(ids_);
+  const std::size_t old_n = old_offset_.empty() ? 0 : old_offset_.size() - 1;
   centre0_.resize(n);
   reach_.resize(n);
   offset_.assign(n + 1, 0);
   wide_.resize(n);
   const double tol = features_->length_tolerance();
-  const double wide_skin = skin_ + allowance_ + 0.5 * skin_;
+  const double wide_skin = bound + extra + 0.5 * skin_;
   // Candidates per block of spheres into the block's own (reused) buffer, then one prefix
   // sum and copy: no allocation per sphere.
   constexpr std::size_t kBlock = 256;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   if (block_ids_.size() < blocks) block_ids_.resize(blocks);
   double max_rho = 0.0;
+  std::size_t kept = 0;
   const auto count = static_cast<std::ptrdiff_t>(blocks);
-#pragma omp parallel for schedule(dynamic, 1) reduction(max : max_rho)
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : max_rho) reduction(+ : kept)
   for (std::ptrdiff_t b = 0; b < count; ++b) {
     thread_local std::vector<std::uint32_t> found;
     std::vector<std::uint32_t>& ids = block_ids_[static_cast<std::size_t>(b)];
@@ -53,26 +60,37 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
     const std::size_t end = std::min(n, begin + kBlock);
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3 c = motion_.to_drum({x[i], y[i], z[i]});
+      max_rho = std::max(max_rho, std::hypot(c.x, c.y));
+      const std::size_t first = ids.size();
+      if (i < old_n && radius[i] + norm(c - centre0_[i]) + bound <= reach_[i]) {
+        // Still valid through the next interval: keep it.
+        ids.insert(ids.end(), old_ids_.begin() + static_cast<std::ptrdiff_t>(old_offset_[i]),
+                   old_ids_.begin() + static_cast<std::ptrdiff_t>(old_offset_[i + 1]));
+        offset_[i + 1] = ids.size() - first;
+        ++kept;
+        continue;
+      }
       centre0_[i] = c;
-      reach_[i] = radius[i] + skin_ + allowance_;
-      // The cache: all triangles within radius + skin + allowance of c, taken from the wide
-      // ball when it holds that sphere (margin 4 tol for rounding), else from a new, wider
-      // BVH query that becomes the wide ball.
+      const double need = radius[i] + (bound + extra);
+      // The cache: all triangles within `need` of c, taken from the wide ball when it holds
+      // that sphere (margin 4 tol for rounding), else from a new, wider BVH query that
+      // becomes the wide ball.
       WideBall& wb = wide_[i];
-      const double need = radius[i] + (skin_ + allowance_);
       if (!(norm(c - wb.centre) + need + 4.0 * tol <= wb.radius)) {
         bvh_->candidates(c, radius[i], wide_skin, wb.ids);
         wb.centre = c;
         wb.radius = radius[i] + wide_skin;
       }
-      bvh_->filter_candidates(c, radius[i], skin_ + allowance_, wb.ids.data(), wb.ids.size(),
-                              found);
+      bvh_->filter_candidates(c, radius[i], bound + extra, wb.ids.data(), wb.ids.size(), found);
+      // No triangle within `need`: every triangle is at least the distance field's bound
+      // away, so the empty cache holds up to there.
+      reach_[i] = found.empty() ? std::max(need, bvh_->distance_lower_bound(c)) : need;
       offset_[i + 1] = found.size();
       ids.insert(ids.end(), found.begin(), found.end());
-      max_rho = std::max(max_rho, std::hypot(c.x, c.y));
     }
   }
   max_rho_ = max_rho;
+  kept_ = kept;
   for (std::size_t i = 0; i < n; ++i)
     offset_[i + 1] += offset_[i];
   ids_.resize(offset_.back());
@@ -81,6 +99,31 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
               ids_.begin() + static_cast<std::ptrdiff_t>(offset_[b * kBlock]));
   }
   stale_.store(0, std::memory_order_relaxed);
+}
+
+void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
+  const std::size_t n = order.size();
+  if (offset_.size() != n + 1 || centre0_.size() != n) return;  // no cache of these spheres
+  std::vector<std::size_t> offset(n + 1, 0);
+  std::vector<std::uint32_t> ids;
+  ids.reserve(ids_.size());
+  std::vector<Vec3> centre0(n);
+  std::vector<double> reach(n);
+  std::vector<WideBall> wide(wide_.size() == n ? n : 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t o = order[k];
+    ids.insert(ids.end(), ids_.begin() + static_cast<std::ptrdiff_t>(offset_[o]),
+               ids_.begin() + static_cast<std::ptrdiff_t>(offset_[o + 1]));
+    offset[k + 1] = ids.size();
+    centre0[k] = centre0_[o];
+    reach[k] = reach_[o];
+    if (!wide.empty()) wide[k] = std::move(wide_[o]);
+  }
+  offset_.swap(offset);
+  ids_.swap(ids);
+  centre0_.swap(centre0);
+  reach_.swap(reach);
+  wide_.swap(wide);
 }
 
 void MeshDrumWall::find_contacts(std::size_t i, const Vec3& centre, double radius,

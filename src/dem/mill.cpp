@@ -323,7 +323,9 @@ Mill::Mill(const MillSpec& spec) : spec_(spec) {
     }
   }
   frame_ = RotatingFrame();  // at rest until fill() is done
-  sim_->set_pre_force_hook([this](Simulation&, double t) { hook(t); });
+  // The mill's own hook reads only the walls and the time; a caller's control hook may
+  // read anything (set_control_hook re-registers it).
+  sim_->set_pre_force_hook([this](Simulation&, double t) { hook(t); }, false);
 
   const std::vector<double> d = charge_diameters();
   double solid = 0.0, mass = 0.0;
@@ -368,6 +370,12 @@ void Mill::refuse(const std::string& why) const {
     << pct(report_.solid_fraction) << ", bulk fill " << pct(report_.bulk_fraction) << " of "
     << volume_ << " m³)";
   throw InputError(s.str());
+}
+
+void Mill::set_control_hook(std::function<void(Mill&, double t)> hook) {
+  control_ = std::move(hook);
+  sim_->set_pre_force_hook([this](Simulation&, double t) { this->hook(t); },
+                           static_cast<bool>(control_));
 }
 
 void Mill::hook(double engine_time) {

@@ -193,6 +193,7 @@ void Simulation::rebuild(bool reorder) {
   // (Periodic z: the build wrapped positions, which the packed copies must see as well.)
   if (!order_.empty() || kpos_.size() != p_.size() || settings_.periodic_z.enabled) pack_all();
   for (auto& w : walls_) {
+    if (!order_.empty()) w->reorder(order_);
     w->rebuild(p_.size(), p_.x.data(), p_.y.data(), p_.z.data(), p_.radius.data(), skin_);
   }
   update_wall_reach();
@@ -284,7 +285,7 @@ void Simulation::step(std::uint64_t n) {
 }
 
 void Simulation::compute_forces(double dt_history, double kick, bool drift) {
-  const bool lazy = drift && !hook_;
+  const bool lazy = drift && !(hook_ && hook_reads_particles_);
   const std::size_t chunks = chunk_count(p_.size());
   faults_.assign(chunks, Fault{});
   // Last pass's contacts per chunk weigh the next pair pass's split between threads.
@@ -580,8 +581,9 @@ void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
         const double step = dt_, half_kick = kick;
         const bool drift_too = drift;
         // Between the steps of one step(n) call nothing reads the SoA state or the total
-        // forces unless a hook is set: skip those stores (120 bytes per particle-step of memory
-        // traffic); sync_soa() restores them before a rebuild, and the last step stores all.
+        // forces unless a hook that reads them is set: skip those stores (120 bytes per
+        // particle-step of memory traffic); sync_soa() restores them before a rebuild, and the last
+        // step stores all.
         const bool store = !lazy;
         const std::uint32_t* poff = nl_.partner_offsets.data();
         const PairReaction* reaction = nl_.reaction.data();

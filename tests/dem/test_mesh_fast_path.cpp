@@ -315,9 +315,12 @@ TEST(MeshFastPath, SmallDrumAndTiltedGridsEqualTheReference) {
 
 TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
   // Through MeshDrumWall: blocked rebuild, cache (n not a multiple of the block size),
-  // early return on empty caches, rotation back to the world frame.
+  // early return on empty caches, rotation back to the world frame. No persistence: every
+  // cache is queried anew at each rebuild and must equal the BVH's candidates exactly.
   const TriangleMesh mesh = generate_drum_mesh(DrumParameters{});
-  MeshDrumWall w(mesh, RotatingFrame(OmegaSchedule::constant(1.5)), 0);
+  MeshDrumWallOptions exact;
+  exact.persistence_m = 0.0;
+  MeshDrumWall w(mesh, RotatingFrame(OmegaSchedule::constant(1.5)), 0, exact);
   const MeshBvh bvh(mesh);
   // Spheres near the surface (drum frame at t = 0) plus spheres in the open interior.
   std::vector<Sphere> spheres = near_surface(mesh, 2500, 21);
@@ -438,6 +441,87 @@ TEST(MeshFastPath, DistanceFieldNeverExceedsTheExactDistance) {
   const MeshBvh drum(generate_drum_mesh(DrumParameters{}));
   EXPECT_GT(drum.distance_lower_bound({0.0, 0.0, 2.0}), 0.2);
   EXPECT_EQ(drum.distance_lower_bound({10.0, 0.0, 2.0}), 0.0);  // outside the field: no claim
+}
+
+// With a persistence of half a skin most caches survive a rebuild after small moves; a kept cache
+// must still hold every triangle the sphere can touch in the next interval (all within
+// r + skin + allowance of its centre now), and the contacts must equal the reference.
+TEST(MeshFastPath, KeptCachesStayCompleteAcrossRebuilds) {
+  const TriangleMesh mesh = generate_drum_mesh(DrumParameters{});
+  const double omega = 1.5;
+  const double skin = 0.02;  // allowance = skin: one interval moves a centre ≤ 2 skin
+  MeshDrumWallOptions options;
+  options.persistence_m = 0.5 * skin;
+  MeshDrumWall w(mesh, RotatingFrame(OmegaSchedule::constant(omega)), 0, options);
+  const MeshBvh bvh(mesh);
+  std::vector<Sphere> spheres = near_surface(mesh, 2500, 31);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 1001; ++k) {
+    const double rho = 2.9 * std::sqrt(u(rng)), a = 2 * kPi * u(rng);
+    spheres.push_back({{rho * std::cos(a), rho * std::sin(a), 4.0 * u(rng)}, 0.0375});
+  }
+  const std::size_t n = spheres.size();
+  std::vector<double> x(n), y(n), z(n), r(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = spheres[i].c.x;
+    y[i] = spheres[i].c.y;
+    z[i] = spheres[i].c.z;
+    r[i] = spheres[i].r;
+  }
+  w.set_time(0.0);
+  w.rebuild(n, x.data(), y.data(), z.data(), r.data(), skin);
+  EXPECT_EQ(w.kept_caches(), 0u);
+  const MeshFeatures& f = w.features();
+  std::vector<std::uint32_t> cand;
+  std::vector<WallContact> got;
+  std::size_t kept_total = 0, contacts = 0;
+  double t = 0.0;
+  for (int round = 0; round < 6; ++round) {
+    // Rotate with the drum (riding on the shell) plus a small drift of up to skin/4; a
+    // few spheres jump by 3 skins and must be queried anew.
+    const double dt = 0.002;
+    t += dt;
+    const double c = std::cos(omega * dt), s = std::sin(omega * dt);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xr = c * x[i] - s * y[i], yr = s * x[i] + c * y[i];
+      const double step = (i % 97 == 0 ? 3.0 : 0.25 * u(rng)) * skin;
+      Vec3 dir{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+      dir = dir / norm(dir);
+      x[i] = xr + step * dir.x;
+      y[i] = yr + step * dir.y;
+      z[i] += step * dir.z;
+    }
+    w.set_time(t);
+    w.rebuild(n, x.data(), y.data(), z.data(), r.data(), skin);
+    kept_total += w.kept_caches();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 wc{x[i], y[i], z[i]};
+      const Vec3 cd = w.motion().to_drum(wc);
+      bvh.candidates(cd, r[i], 2.0 * skin, cand);
+      const std::vector<std::uint32_t> have = w.cached_candidates(i);
+      for (const std::uint32_t id : cand) {
+        ASSERT_TRUE(std::binary_search(have.begin(), have.end(), id))
+            << "round " << round << " sphere " << i << " lacks triangle " << id;
+      }
+      got.clear();
+      w.find_contacts(i, wc, r[i], got);
+      std::vector<WallContact> want = reference_contacts(f, cd, r[i]);
+      for (WallContact& k : want) {
+        k.point = w.motion().to_world(k.point);
+        k.normal = w.motion().to_world(k.normal);
+      }
+      expect_identical(got, want,
+                       "round " + std::to_string(round) + " sphere " + std::to_string(i));
+      contacts += want.size();
+    }
+  }
+  EXPECT_EQ(w.stale_queries(), 0u);
+  EXPECT_GT(contacts, 1000u);
+  // Riding spheres drift ≤ skin/4 per round against a persistence of skin/2: most caches are
+  // kept at most rebuilds; the jumpers never are.
+  EXPECT_GT(kept_total, 6 * n / 2);
+  EXPECT_LT(kept_total, 6 * (n - n / 97));
 }
 
 }  // namespace

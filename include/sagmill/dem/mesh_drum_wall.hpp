@@ -3,20 +3,23 @@
 //
 // The mesh, its BVH and its features live in the drum's own frame and never change; the
 // drum turns by θ(t) (RotatingFrame). Per step: set_time(t) updates θ and ω.
-// At a neighbour-list rebuild (using the pose of the last set_time) the wall caches, per
-// sphere i, the triangles within
-//     radius_i + skin + rotation_allowance
-// of the sphere's centre in the drum frame, c0_i. find_contacts(i, c, r) maps c to the drum
-// frame (c_d) and uses the cache while
-//     r + |c_d − c0_i| ≤ radius_i + skin + rotation_allowance,
+// At a neighbour-list rebuild (using the pose of the last set_time) the wall makes sure that
+// every sphere i has a cache: the triangles within reach_i of a centre c0_i (drum frame).
+// find_contacts(i, c, r) maps c to the drum frame (c_d) and uses the cache while
+//     r + |c_d − c0_i| ≤ reach_i,
 // which is exactly the condition under which every triangle touching the sphere is in the
-// cache (triangle inequality). |c_d − c0_i| grows both with the sphere's own motion (≤ skin/2
-// under the engine's rebuild rule) and with the drum's rotation since the rebuild (≤ |Δθ|·ρ at
-// distance ρ from the axis, ≈ ω·Δt·R at the shell), so the default allowance = skin lets the
-// drum turn by about 1.5·skin at the shell between rebuilds. When the condition fails (the
-// drum turned further, or no rebuild happened yet) find_contacts queries the BVH directly for
-// that sphere — slower, never wrong — and counts it in stale_queries(); the engine may read
-// needs_rebuild() to rebuild early.
+// cache (triangle inequality). Between two rebuilds a centre moves in the drum frame by at
+// most B = skin + rotation_allowance: ≤ skin/2 of its own (the engine's rebuild rule) and
+// ≤ skin/2 + allowance from the drum's rotation (|Δθ|·ρ, bounded by needs_rebuild()). A
+// rebuild therefore keeps sphere i's cache when radius_i + |c_d − c0_i| + B ≤ reach_i (it
+// stays valid through the next interval) and queries a new one otherwise, with
+//     reach_i = radius_i + B + persistence
+// (or, when no triangle lies that close, the distance field's lower bound of the distance
+// to the mesh, if larger: an empty cache that lasts until the sphere comes near). Spheres
+// riding on the shell hardly move in the drum frame, and interior spheres are far from it,
+// so most caches survive many rebuilds. When the condition fails anyway (no rebuild yet)
+// find_contacts queries the BVH directly for that sphere — slower, never wrong — and counts
+// it in stale_queries(). The contacts do not depend on which valid cache is used.
 //
 // Contacts come back in the world frame: point and normal rotated back, wall velocity
 // ω ẑ × r at the contact point, feature id from MeshFeatures (mesh_contact.hpp).
@@ -38,6 +41,11 @@ struct MeshDrumWallOptions {
   /// Extra reach of the candidate cache for the drum's rotation between rebuilds (m);
   /// negative: use the skin passed to rebuild().
   double rotation_allowance_m = -1.0;
+  /// How far a sphere may move in the drum frame before its cache is queried anew (m),
+  /// beyond the motion of one rebuild interval; negative: an eighth of the skin. Larger
+  /// caches last longer but hold more triangles to test every step (default drum, callgrind:
+  /// 0, ⅛, ¼, 1 skin → 1299, 1248, 1252, 1330 instructions per particle-step).
+  double persistence_m = -1.0;
   /// Coplanarity tolerance for merging triangles into flat patches (rad).
   double coplanar_tolerance_rad = 1e-6;
   /// Facet creases flatter than this are one smooth surface (rad); see mesh_contact.hpp.
@@ -80,6 +88,10 @@ class MeshDrumWall : public Wall {
   /// rebuild, so it cannot touch the mesh and the engine need not ask.
   void mark_reachable(std::size_t n, const double* x, const double* y, const double* z,
                       const double* radius, double skin, std::uint8_t* reach) const override;
+  /// Moves the per-sphere caches with their spheres when the engine reorders them.
+  void reorder(const std::vector<std::uint32_t>& order) override;
+  /// Caches kept (not queried anew) at the last rebuild.
+  std::size_t kept_caches() const { return kept_; }
 
  private:
   std::unique_ptr<TriangleMesh> mesh_;  // stable address for features_
@@ -93,7 +105,9 @@ class MeshDrumWall : public Wall {
   std::vector<std::size_t> offset_;
   std::vector<std::uint32_t> ids_;
   std::vector<Vec3> centre0_;
-  std::vector<double> reach_;                          // radius + skin + allowance
+  std::vector<double> reach_;            // see the header comment
+  std::vector<std::size_t> old_offset_;  // the previous cache, during rebuild()
+  std::vector<std::uint32_t> old_ids_;
   std::vector<std::vector<std::uint32_t>> block_ids_;  // rebuild scratch, one per block
   // Rebuild accelerator, one per sphere index: `ids` are all triangles within `radius` of
   // `centre` (drum frame), from a query half a skin wider than the cache. While a sphere's
@@ -110,6 +124,7 @@ class MeshDrumWall : public Wall {
   double allowance_ = 0.0;
   double theta_at_rebuild_ = 0.0;
   double max_rho_ = 0.0;
+  std::size_t kept_ = 0;
   mutable std::atomic<std::size_t> stale_{0};
 };
 

@@ -217,7 +217,8 @@ class Mill {
   void set_omega(double omega_rad_s);
   /// Called at every step before forces, with the mill time since the start of rotation:
   /// the place for a controller to call set_omega().
-  void set_control_hook(std::function<void(Mill&, double t)> hook) { control_ = std::move(hook); }
+  /// The hook may read the particles (the engine then stores their state every step).
+  void set_control_hook(std::function<void(Mill&, double t)> hook);
 
   double omega() const;
   double drum_angle_rad() const;

@@ -106,8 +106,13 @@ class Simulation {
   std::size_t wall_count() const { return walls_.size(); }
   /// Called once per step with the time at which forces are about to be evaluated,
   /// before the walls are posed: the place to drive ω(t) or other time-varying state.
-  void set_pre_force_hook(std::function<void(Simulation&, double t)> hook) {
+  /// A hook that promises not to read the particle arrays (`reads_particles` false: it may
+  /// look at the count, the walls and the time) lets the steps inside one step(n) call skip
+  /// storing the SoA state, as without a hook.
+  void set_pre_force_hook(std::function<void(Simulation&, double t)> hook,
+                          bool reads_particles = true) {
     hook_ = std::move(hook);
+    hook_reads_particles_ = reads_particles;
   }
 
   /// Validates the model and parameters, fixes the time step and computes the forces of
@@ -227,6 +232,7 @@ class Simulation {
   std::vector<std::unique_ptr<Wall>> walls_;
   std::vector<WallLoad> wall_loads_;
   std::function<void(Simulation&, double)> hook_;
+  bool hook_reads_particles_ = true;
   NeighborList nl_;
   HugeVector<KernelPos> kpos_;
   HugeVector<KernelDyn> kdyn_;

@@ -33,6 +33,9 @@ class Wall {
   /// cache, per sphere, the features within `skin` so that find_contacts is cheap.
   virtual void rebuild(std::size_t /*n*/, const double* /*x*/, const double* /*y*/,
                        const double* /*z*/, const double* /*radius*/, double /*skin*/) {}
+  /// Called before rebuild() when the engine has permuted its spheres: the sphere now at
+  /// index k was at index order[k]. A wall with per-sphere state moves it along.
+  virtual void reorder(const std::vector<std::uint32_t>& /*order*/) {}
   /// True when the wall's own motion since the last rebuild() may have carried a sphere
   /// outside what rebuild() cached or mark_reachable() promised; the engine then rebuilds
   /// before the next force pass. Checked once per step, after set_time.
