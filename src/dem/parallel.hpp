@@ -35,42 +35,84 @@ void for_each_chunk(std::size_t n, F&& f) {
   }
 }
 
+/// How for_each_chunk_weighted shares a pass between threads, kept by the caller from one
+/// call of the same pass to the next: each thread's share of the estimated cost, and the
+/// prefix sums of the cost (scratch).
+struct ThreadSplit {
+  std::vector<double> share;   // one per thread, sums to 1
+  std::vector<double> prefix;  // cost prefix over the chunks
+  std::vector<double> busy;    // each thread's time in the last call (s)
+};
+
 /// As for_each_chunk (each thread one contiguous block of chunks, so no two threads write
-/// the same cache lines), but the blocks hold equal shares of cost(chunk) instead of equal
+/// the same cache lines), but the blocks hold shares of cost(chunk) instead of equal
 /// numbers of chunks: in a drum the dense charge sits on one side, and equal particle
-/// counts gave one thread 60 % of the pair work.
-/// `prefix` is the caller's scratch (kept between calls: no allocation per pass).
+/// counts gave one thread 60 % of the pair work. The estimate is not exact (a 10k drum:
+/// one thread busy 0.20 s, the other 0.31 s), so every call also times each thread and
+/// moves the shares halfway towards equal times for the next call: share ∝ the cost a
+/// thread got through per second. Only the split adapts, never a result.
 template <class Cost, class F>
-void for_each_chunk_weighted(std::size_t n, std::vector<double>& prefix, Cost&& cost, F&& f) {
+void for_each_chunk_weighted(std::size_t n, ThreadSplit& split, Cost&& cost, F&& f) {
   const std::size_t chunks = chunk_count(n);
   auto run = [&](std::size_t c) {
     const std::size_t begin = c * kChunk;
     const std::size_t end = begin + kChunk < n ? begin + kChunk : n;
     f(c, begin, end);
   };
-  if (static_cast<long>(n) < kParallelMin || omp_get_max_threads() == 1) {
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (static_cast<long>(n) < kParallelMin || threads == 1) {
     for (std::size_t c = 0; c < chunks; ++c)
       run(c);
     return;
   }
+  std::vector<double>& prefix = split.prefix;
   prefix.assign(chunks + 1, 0.0);
   for (std::size_t c = 0; c < chunks; ++c)
     prefix[c + 1] = prefix[c] + cost(c);
-#pragma omp parallel
+  if (split.share.size() != threads)
+    split.share.assign(threads, 1.0 / static_cast<double>(threads));
+  split.busy.assign(threads, 0.0);
+  std::vector<double> got(threads, 0.0);  // cost each thread got
+#pragma omp parallel num_threads(static_cast <int>(threads))
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     // This thread's block: the chunks whose cost prefix starts in its share.
     auto first_at = [&](std::size_t k) {
-      const double target = prefix[chunks] * static_cast<double>(k) / static_cast<double>(nt);
+      double before = 0.0;
+      for (std::size_t q = 0; q < k && q < split.share.size(); ++q)
+        before += split.share[q];
+      const double target = prefix[chunks] * before;
       return static_cast<std::size_t>(std::lower_bound(prefix.begin(), prefix.end() - 1, target) -
                                       prefix.begin());
     };
     const std::size_t cb = t == 0 ? 0 : first_at(t);
     const std::size_t ce = t + 1 == nt ? chunks : first_at(t + 1);
+    const double t0 = omp_get_wtime();
     for (std::size_t c = cb; c < ce; ++c)
       run(c);
+    if (t < threads) {
+      split.busy[t] = omp_get_wtime() - t0;
+      got[t] = prefix[ce] - prefix[cb];
+    }
   }
+  // Rates (cost per second), then shares halfway towards equal finishing times. A thread
+  // that had nothing to do keeps a small share so that it is measured again.
+  double total_rate = 0.0;
+  std::vector<double> rate(threads, 0.0);
+  for (std::size_t t = 0; t < threads; ++t) {
+    rate[t] = split.busy[t] > 0.0 && got[t] > 0.0 ? got[t] / split.busy[t] : 0.0;
+    total_rate += rate[t];
+  }
+  if (!(total_rate > 0.0)) return;
+  double sum = 0.0;
+  for (std::size_t t = 0; t < threads; ++t) {
+    const double want = std::max(rate[t] / total_rate, 0.05 / static_cast<double>(threads));
+    split.share[t] = 0.5 * split.share[t] + 0.5 * want;
+    sum += split.share[t];
+  }
+  for (double& s : split.share)
+    s /= sum;
 }
 
 /// As for_each_chunk, but threads take chunks one at a time as they finish: for passes

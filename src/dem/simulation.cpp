@@ -380,8 +380,9 @@ void Simulation::pair_forces(double dt) {
     return static_cast<double>(slots[e] - slots[b]) +
            4.0 * static_cast<double>(chunk_weight_contacts_[c]) + 3.0 * static_cast<double>(e - b);
   };
+  if (!pair_split_) pair_split_ = std::make_unique<detail::ThreadSplit>();
   for_each_chunk_weighted(
-      n, cost_prefix_, cost, [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
+      n, *pair_split_, cost, [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
         // Everything the loop reads is a local of the chunk: through the lambda's captured
         // references the compiler must reload each pointer after every store (the byte-wide
         // `touching` store may alias anything), which cost ~15 % of the pair pass.
@@ -573,8 +574,9 @@ void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
     return static_cast<double>(partner_at[e] - partner_at[b]) + 3.0 * static_cast<double>(e - b) +
            20.0 * static_cast<double>(c < chunk_reachable_.size() ? chunk_reachable_[c] : 0);
   };
+  if (!gather_split_) gather_split_ = std::make_unique<detail::ThreadSplit>();
   for_each_chunk_weighted(
-      n, cost_prefix_, cost, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+      n, *gather_split_, cost, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
         // Locals, not captured references, for the same reason as in pair_forces; the rare
         // wall contacts live in wall_forces so that this loop keeps its registers.
         const Vec3 g = settings_.gravity;

@@ -22,6 +22,9 @@ class CheckpointFile;
 }  // namespace sagmill::io
 
 namespace sagmill::dem {
+namespace detail {
+struct ThreadSplit;
+}
 
 /// Loops over fewer particles than this run on one thread: waking an OpenMP team costs
 /// more than the work (and far more on a loaded machine). Results do not depend on it.
@@ -255,7 +258,8 @@ class Simulation {
   std::vector<Fault> faults_;  // per chunk: the first fault found in it
   std::vector<std::size_t> chunk_contacts_;
   std::vector<std::size_t> chunk_weight_contacts_;  // the previous pass's, for load balance
-  std::vector<double> cost_prefix_;                 // scratch of for_each_chunk_weighted
+  // How the pair and gather passes split between threads (adapted from pass to pass).
+  std::unique_ptr<detail::ThreadSplit> pair_split_, gather_split_;
   std::vector<double> chunk_moved2_;  // per chunk: largest squared move since the build
 
   bool initialized_ = false;
