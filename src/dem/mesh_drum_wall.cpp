@@ -154,7 +154,10 @@ void MeshDrumWall::mark_reachable(std::size_t n, const double*, const double*, c
   // Called right after rebuild() with the same centres; a sphere the cache has not seen
   // (never the case through the engine) is marked, so its find_contacts falls back to the
   // BVH.
-  for (std::size_t i = 0; i < n; ++i) {
+  const auto nn = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (nn >= 4096)
+  for (long q = 0; q < nn; ++q) {
+    const auto i = static_cast<std::size_t>(q);
     if (i + 1 >= offset_.size() || offset_[i + 1] > offset_[i]) reach[i] = 1;
   }
 }

@@ -185,27 +185,39 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   if (permuted) {
     // Z-order (Morton) of the cells: neighbours in every direction land close in memory.
     // Row-major order would put the x-neighbours a whole y-z slab apart, which at 1e5+
-    // particles no longer fits in L2. O(N log N), but only every few rebuilds.
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const long c = static_cast<long>(cell_of_[i]);
-      const auto cz = static_cast<std::uint64_t>(c % dims[2]);
-      const auto cy = static_cast<std::uint64_t>((c / dims[2]) % dims[1]);
-      const auto cx = static_cast<std::uint64_t>(c / (dims[2] * dims[1]));
-      keyed[i] = {(spread_bits(cx) << 2) | (spread_bits(cy) << 1) | spread_bits(cz),
-                  static_cast<std::uint32_t>(i)};
+    // particles no longer fits in L2. The non-empty cells are sorted by their code, and each
+    // cell's particles follow in index order (the bucket sort is stable): the order that
+    // sorting the particles by (code, index) gives, for a sort over fewer elements.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+    for (std::size_t c = 0; c < ncells; ++c) {
+      if (cell_start_[c + 1] == cell_start_[c]) continue;
+      const auto cl = static_cast<long>(c);
+      const auto cz = static_cast<std::uint64_t>(cl % dims[2]);
+      const auto cy = static_cast<std::uint64_t>((cl / dims[2]) % dims[1]);
+      const auto cx = static_cast<std::uint64_t>(cl / (dims[2] * dims[1]));
+      keyed.emplace_back((spread_bits(cx) << 2) | (spread_bits(cy) << 1) | spread_bits(cz),
+                         static_cast<std::uint32_t>(c));
     }
     std::sort(keyed.begin(), keyed.end());
     old_ids_ = p.id;
+    // A cell's particles stay contiguous and in the same order under the new numbering,
+    // so cell_start_ is unchanged and cell_items_ only needs their new indices.
     order.resize(n);
-    for (std::size_t k = 0; k < n; ++k)
-      order[k] = keyed[k].second;
+    std::vector<std::uint32_t> items(n);
+    std::uint32_t k = 0;
+    for (const auto& key : keyed) {
+      const std::uint32_t c = key.second;
+      for (std::uint32_t q = cell_start_[c]; q < cell_start_[c + 1]; ++q, ++k) {
+        order[k] = cell_items_[q];
+        items[q] = k;
+      }
+    }
+    cell_items_.swap(items);
     p.permute(order);
     std::vector<std::uint32_t> cells(n);
-    for (std::size_t k = 0; k < n; ++k)
-      cells[k] = cell_of_[order[k]];
+    for (std::size_t q = 0; q < n; ++q)
+      cells[q] = cell_of_[order[q]];
     cell_of_.swap(cells);
-    bucket_sort(cell_of_, ncells, cell_start_, cell_items_);
   }
   const std::vector<std::uint64_t>& old_ids = permuted ? old_ids_ : p.id;
   // What the search reads of a candidate, copied in cell order: one sequential stream

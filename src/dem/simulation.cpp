@@ -209,17 +209,25 @@ void Simulation::update_wall_reach() {
   // The reference positions are the centres at the last build, which a checkpoint keeps,
   // so a restored run recomputes exactly the same masks.
   const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
-  chunk_reachable_.assign(chunk_count(n), walls_.size() > 64 ? detail::kChunk : 0);
+  const std::size_t chunks = chunk_count(n);
+  chunk_reachable_.assign(chunks, walls_.size() > 64 ? detail::kChunk : 0);
+  const auto nn = static_cast<long>(n);
   for (std::size_t w = 0; w < walls_.size() && w < 64; ++w) {
     reach_scratch_.assign(n, 0);
     walls_[w]->mark_reachable(n, x0, y0, z0, p_.radius.data(), skin_, reach_scratch_.data());
     const std::uint64_t bit = std::uint64_t{1} << w;
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) if (nn >= detail::kParallelMin)
+    for (long q = 0; q < nn; ++q) {
+      const auto i = static_cast<std::size_t>(q);
       if (reach_scratch_[i] != 0) wall_reach_[i] |= bit;
     }
   }
-  for (std::size_t i = 0; i < n; ++i)
-    chunk_reachable_[i / detail::kChunk] += wall_reach_[i] != 0 ? 1 : 0;
+  for_each_chunk(n, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    std::uint32_t marked = 0;
+    for (std::size_t i = begin; i < end; ++i)
+      marked += wall_reach_[i] != 0 ? 1 : 0;
+    chunk_reachable_[c] += marked;
+  });
 }
 
 void Simulation::pack_all() {
