@@ -348,12 +348,16 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
 
   // The previous list and the per-chunk buffers are only needed while building: give the
   // memory back (re-allocating at the next build costs less than holding it every step).
-  HugeVector<std::uint32_t>().swap(old_neighbors_);
-  HugeVector<Spring>().swap(old_shear_);
-  HugeVector<Spring>().swap(old_roll_);
-  HugeVector<std::uint8_t>().swap(old_touching_);
-  std::vector<std::uint64_t>().swap(old_ids_);
-  std::vector<ChunkOut>().swap(chunks_);
+  // Unless rebuilds come often (a turning drum: every ~7 steps), when the allocations and
+  // first touches cost more than the memory.
+  if (!keep_build_buffers) {
+    HugeVector<std::uint32_t>().swap(old_neighbors_);
+    HugeVector<Spring>().swap(old_shear_);
+    HugeVector<Spring>().swap(old_roll_);
+    HugeVector<std::uint8_t>().swap(old_touching_);
+    std::vector<std::uint64_t>().swap(old_ids_);
+    std::vector<ChunkOut>().swap(chunks_);
+  }
 
   x0_ = p.x;
   y0_ = p.y;

@@ -170,6 +170,9 @@ void Simulation::initialize() {
 
 void Simulation::rebuild(bool reorder) {
   sync_soa();
+  // Frequent rebuilds keep the list's build buffers instead of allocating them anew.
+  nl_.keep_build_buffers = step_ - step_at_last_rebuild_ < 20;
+  step_at_last_rebuild_ = step_;
   nl_.build(p_, skin_, reorder, order_);
   if (!order_.empty()) {
     const std::size_t n = p_.size();

@@ -94,6 +94,9 @@ class NeighborList {
   /// Keep a rolling spring per pair (EPSD); without it, `roll` stays empty and the
   /// force pass moves 24 bytes less per pair.
   bool rolling_history = false;
+  /// Keep the previous list and the per-chunk build buffers allocated between builds
+  /// (Simulation sets it when rebuilds come every few steps); otherwise they are freed.
+  bool keep_build_buffers = false;
   /// Periodic boundary along z (off by default; Simulation sets it from its settings).
   PeriodicZ periodic_z;
   HugeVector<Spring> shear;

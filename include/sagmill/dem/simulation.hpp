@@ -274,6 +274,7 @@ class Simulation {
   std::size_t rebuilds_ = 0;
   std::size_t reorders_ = 0;
   int rebuilds_since_reorder_ = 0;
+  std::uint64_t step_at_last_rebuild_ = 0;  // (memory policy of the list only)
   bool record_impacts_ = false;
   std::vector<std::vector<ImpactEvent>> impacts_;  // per chunk
 };
