@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "bvh_bullet.hpp"
 #include "sagmill/dem/mesh_contact.hpp"
@@ -320,7 +321,7 @@ void MeshBvh::candidates(const Vec3& centre, double radius, double skin,
 
 void MeshBvh::filter_candidates(const Vec3& centre, double radius, double skin,
                                 const std::uint32_t* from, std::size_t n_from,
-                                std::vector<std::uint32_t>& out) const {
+                                std::vector<std::uint32_t>& out, double* nearest) const {
   // The predicate of candidates(): exact box overlap with the query cube, then the exact
   // point–triangle distance, with the same arithmetic.
   out.clear();
@@ -330,15 +331,19 @@ void MeshBvh::filter_candidates(const Vec3& centre, double radius, double skin,
   box.max = centre + Vec3{reach, reach, reach};
   const Impl& m = *impl_;
   const double reach2 = reach * reach;
+  double nearest2 = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < n_from; ++k) {
     const std::uint32_t t = from[k];
     if (!m.boxes[t].overlaps(box)) continue;
     const auto& tri = m.triangles[t];
     const ClosestPoint cp = closest_point_on_triangle(centre, m.vertices[tri[0]],
                                                       m.vertices[tri[1]], m.vertices[tri[2]]);
-    if (norm2(centre - cp.point) > reach2) continue;
+    const double d2 = norm2(centre - cp.point);
+    if (d2 > reach2) continue;
+    nearest2 = std::min(nearest2, d2);
     out.push_back(t);
   }
+  if (nearest != nullptr) *nearest = std::sqrt(nearest2);
 }
 
 }  // namespace sagmill::dem

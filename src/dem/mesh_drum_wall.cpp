@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sagmill/io/error.hpp"
 
@@ -39,6 +40,7 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   const std::size_t old_n = old_offset_.empty() ? 0 : old_offset_.size() - 1;
   centre0_.resize(n);
   reach_.resize(n);
+  nearest_.resize(n, std::numeric_limits<double>::infinity());
   offset_.assign(n + 1, 0);
   wide_.resize(n);
   const double tol = features_->length_tolerance();
@@ -81,7 +83,8 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
         wb.centre = c;
         wb.radius = radius[i] + wide_skin;
       }
-      bvh_->filter_candidates(c, radius[i], bound + extra, wb.ids.data(), wb.ids.size(), found);
+      bvh_->filter_candidates(c, radius[i], bound + extra, wb.ids.data(), wb.ids.size(), found,
+                              &nearest_[i]);
       // No triangle within `need`: every triangle is at least the distance field's bound
       // away, so the empty cache holds up to there.
       reach_[i] = found.empty() ? std::max(need, bvh_->distance_lower_bound(c)) : need;
@@ -103,12 +106,14 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
 
 void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
   const std::size_t n = order.size();
-  if (offset_.size() != n + 1 || centre0_.size() != n) return;  // no cache of these spheres
+  if (offset_.size() != n + 1 || centre0_.size() != n || nearest_.size() != n)
+    return;  // no cache of these spheres
   std::vector<std::size_t> offset(n + 1, 0);
   std::vector<std::uint32_t> ids;
   ids.reserve(ids_.size());
   std::vector<Vec3> centre0(n);
   std::vector<double> reach(n);
+  std::vector<double> nearest(n);
   std::vector<WideBall> wide(wide_.size() == n ? n : 0);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t o = order[k];
@@ -117,12 +122,14 @@ void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
     offset[k + 1] = ids.size();
     centre0[k] = centre0_[o];
     reach[k] = reach_[o];
+    nearest[k] = nearest_[o];
     if (!wide.empty()) wide[k] = std::move(wide_[o]);
   }
   offset_.swap(offset);
   ids_.swap(ids);
   centre0_.swap(centre0);
   reach_.swap(reach);
+  nearest_.swap(nearest);
   wide_.swap(wide);
 }
 
@@ -130,9 +137,13 @@ void MeshDrumWall::find_contacts(std::size_t i, const Vec3& centre, double radiu
                                  std::vector<WallContact>& out) const {
   const Vec3 c = motion_.to_drum(centre);
   const std::size_t first = out.size();
-  if (i < centre0_.size() && radius + norm(c - centre0_[i]) <= reach_[i]) {
+  const double moved = i < centre0_.size() ? norm(c - centre0_[i]) : 0.0;
+  if (i < centre0_.size() && radius + moved <= reach_[i]) {
     const std::size_t begin = offset_[i], end = offset_[i + 1];
     if (begin == end) return;  // nothing within reach: most of the charge, most steps
+    // Every cached triangle is at least nearest − moved away (triangle inequality; tol
+    // covers the rounding): a sphere one layer in from the liner touches none of them.
+    if (nearest_[i] - moved >= radius + features_->length_tolerance()) return;
     sphere_mesh_contacts(*features_, ids_.data() + begin, end - begin, c, radius, out);
   } else {
     thread_local std::vector<std::uint32_t> direct;

@@ -3,6 +3,7 @@
 // measurement helpers the probes need (contact counts, impacts), kept here so that the
 // hot-loop file stays as the engine's authors wrote it.
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 
@@ -360,6 +361,15 @@ void MeshDrumWall::restore_state(const std::string& bytes) {
   }
   for (const auto id : ids_) {
     if (id >= ntri) throw InputError("checkpoint: the drum's contact cache names no triangle");
+  }
+  // The nearest cached triangle of every sphere, as rebuild() found it (same arithmetic).
+  nearest_.assign(centre0_.size(), std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> again;
+  for (std::size_t i = 0; i < centre0_.size(); ++i) {
+    if (offset_[i + 1] == offset_[i]) continue;
+    bvh_->filter_candidates(centre0_[i], 0.0, std::numeric_limits<double>::max(),
+                            ids_.data() + offset_[i], offset_[i + 1] - offset_[i], again,
+                            &nearest_[i]);
   }
 }
 

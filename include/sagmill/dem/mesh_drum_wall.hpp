@@ -64,7 +64,8 @@ class MeshDrumWall : public Wall {
                const double* radius, double skin) override;
   void find_contacts(std::size_t i, const Vec3& centre, double radius,
                      std::vector<WallContact>& out) const override;
-  /// Pose and candidate cache (checkpoints; defined in simulation_checkpoint.cpp).
+  /// Pose and candidate cache (checkpoints; defined in simulation_checkpoint.cpp; the
+  /// distances to the nearest cached triangles are recomputed from the cache).
   std::string save_state() const override;
   void restore_state(const std::string& bytes) override;
 
@@ -106,6 +107,7 @@ class MeshDrumWall : public Wall {
   std::vector<std::uint32_t> ids_;
   std::vector<Vec3> centre0_;
   std::vector<double> reach_;            // see the header comment
+  std::vector<double> nearest_;          // distance from centre0_ to the closest cached triangle
   std::vector<std::size_t> old_offset_;  // the previous cache, during rebuild()
   std::vector<std::uint32_t> old_ids_;
   std::vector<std::vector<std::uint32_t>> block_ids_;  // rebuild scratch, one per block
