@@ -237,17 +237,16 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   const bool old_roll = old_roll_.size() == old_neighbors_.size() && !old_roll_.empty();
   const std::size_t nchunks = detail::chunk_count(n);
   if (chunks_.size() < nchunks) chunks_.resize(nchunks);
-  count_.resize(n);
-  // Dynamic: the search costs more where the charge is dense; outputs are per chunk.
+  // 1. Every pair once: particle i meets the later particles of its own cell and the
+  //    particles of the 13 forward neighbour cells (half of the 26; the other half meet i
+  //    from theirs). Distance first: it rejects ~85 % of the candidates. The pair goes to its
+  //    owner, the particle with the smaller stable id. Dynamic: the search costs more where
+  //    the charge is dense; outputs are per chunk.
   detail::for_each_chunk_balanced(n, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
-    ChunkOut& out = chunks_[chunk];
-    out.nbr.clear();
-    out.shear.clear();
-    out.roll.clear();
-    out.touch.clear();
-    auto& cand = out.candidates;
-    // Locals, not captured references: the candidate push may call the allocator, after
-    // which the compiler would reload every captured value inside the hot loop.
+    std::vector<FoundPair>& found = chunks_[chunk].found;
+    found.clear();
+    // Locals, not captured references: the push may call the allocator, after which the
+    // compiler would reload every captured value inside the hot loop.
     const double sk = skin;
     const CellItem* const cells = items;
     const std::uint32_t* const start = cell_start_.data();
@@ -255,54 +254,110 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     for (std::size_t i = begin; i < end; ++i) {
       const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
       const std::uint64_t idi = p.id[i];
+      const auto ii = static_cast<std::uint32_t>(i);
       const std::uint32_t c = cell_of_[i];
       const long cz = static_cast<long>(c) % dims[2];
       const long cy = (static_cast<long>(c) / dims[2]) % dims[1];
       const long cx = static_cast<long>(c) / (dims[2] * dims[1]);
-      cand.clear();
-      // The z-neighbours of a row are adjacent cells: one contiguous item range, or two
-      // when the periodic z index wraps (dims[2] >= 3: the three cells are distinct).
-      long zr[2][2] = {{std::max(cz - 1, 0L), std::min(cz + 1, dims[2] - 1)}, {0, -1}};
-      if (pz.enabled && cz == 0) {
-        zr[1][0] = zr[1][1] = dims[2] - 1;
-      } else if (pz.enabled && cz == dims[2] - 1) {
-        zr[1][0] = zr[1][1] = 0;
-      }
-      const int nranges = zr[1][1] >= zr[1][0] ? 2 : 1;
-      for (long ax = std::max(cx - 1, 0L); ax <= std::min(cx + 1, dims[0] - 1); ++ax) {
-        for (long ay = std::max(cy - 1, 0L); ay <= std::min(cy + 1, dims[1] - 1); ++ay) {
-          const long row = (ax * dims[1] + ay) * dims[2];
-          for (int r = 0; r < nranges; ++r) {
-            const std::uint32_t kb = start[static_cast<std::size_t>(row + zr[r][0])];
-            const std::uint32_t ke = start[static_cast<std::size_t>(row + zr[r][1] + 1)];
-            // Distance first: it rejects ~85 % of the candidates, the id test half. The
-            // minimum image is a separate instantiation so the open case has no branch.
-            auto scan = [&](auto periodic_z) {
-              for (std::uint32_t k = kb; k < ke; ++k) {
-                const CellItem& c = cells[k];
-                const double dx = xi - c.x, dy = yi - c.y;
-                double dz = zi - c.z;
-                if constexpr (decltype(periodic_z)::value) dz = pz.image(dz);
-                const double cut = ri + c.r + sk;
-                if (dx * dx + dy * dy + dz * dz < cut * cut && c.id > idi) {
-                  cand.emplace_back(c.id, c.j);
-                }
-              }
-            };
-            if (periodic) {
-              scan(std::true_type{});
+      // The minimum image is a separate instantiation so the open case has no branch.
+      auto scan = [&](std::uint32_t kb, std::uint32_t ke, auto periodic_z) {
+        for (std::uint32_t k = kb; k < ke; ++k) {
+          const CellItem& q = cells[k];
+          const double dx = xi - q.x, dy = yi - q.y;
+          double dz = zi - q.z;
+          if constexpr (decltype(periodic_z)::value) dz = pz.image(dz);
+          const double cut = ri + q.r + sk;
+          if (dx * dx + dy * dy + dz * dz < cut * cut) {
+            if (q.id > idi) {
+              found.push_back({q.id, ii, q.j});
             } else {
-              scan(std::false_type{});
+              found.push_back({idi, q.j, ii});
             }
           }
         }
+      };
+      auto scan_range = [&](long row, long z0, long z1) {
+        const std::uint32_t kb = start[static_cast<std::size_t>(row + z0)];
+        const std::uint32_t ke = start[static_cast<std::size_t>(row + z1 + 1)];
+        if (periodic) {
+          scan(kb, ke, std::true_type{});
+        } else {
+          scan(kb, ke, std::false_type{});
+        }
+      };
+      // Own cell: the particles after i (cell items are in index order).
+      {
+        const long row = (cx * dims[1] + cy) * dims[2];
+        std::uint32_t kb = start[static_cast<std::size_t>(row + cz)];
+        const std::uint32_t ke = start[static_cast<std::size_t>(row + cz + 1)];
+        while (kb < ke && cells[kb].j <= ii)
+          ++kb;
+        if (periodic) {
+          scan(kb, ke, std::true_type{});
+        } else {
+          scan(kb, ke, std::false_type{});
+        }
+        // The cell above in the same column (wrapping when periodic; dims[2] >= 3 there, so
+        // it is neither this cell nor the one below).
+        if (cz + 1 < dims[2]) {
+          scan_range(row, cz + 1, cz + 1);
+        } else if (periodic) {
+          scan_range(row, 0, 0);
+        }
       }
-      std::sort(cand.begin(), cand.end());
+      // Four forward columns, each with its three z-neighbours: one contiguous item range,
+      // or two when the periodic z index wraps.
+      long zr[2][2] = {{std::max(cz - 1, 0L), std::min(cz + 1, dims[2] - 1)}, {0, -1}};
+      if (periodic && cz == 0) {
+        zr[1][0] = zr[1][1] = dims[2] - 1;
+      } else if (periodic && cz == dims[2] - 1) {
+        zr[1][0] = zr[1][1] = 0;
+      }
+      const int nranges = zr[1][1] >= zr[1][0] ? 2 : 1;
+      const long columns[4][2] = {{cx, cy + 1}, {cx + 1, cy - 1}, {cx + 1, cy}, {cx + 1, cy + 1}};
+      for (const auto& col : columns) {
+        if (col[0] >= dims[0] || col[1] < 0 || col[1] >= dims[1]) continue;
+        const long row = (col[0] * dims[1] + col[1]) * dims[2];
+        for (int r = 0; r < nranges; ++r)
+          scan_range(row, zr[r][0], zr[r][1]);
+      }
+    }
+  });
+
+  // 2. The pairs by owner (in chunk order; each owner's are sorted next, so the order does
+  //    not matter).
+  cand_off_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < nchunks; ++k) {
+    for (const FoundPair& f : chunks_[k].found)
+      ++cand_off_[f.owner + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    cand_off_[i + 1] += cand_off_[i];
+  cand_all_.resize(cand_off_[n]);
+  count_.assign(cand_off_.begin(), cand_off_.end() - 1);  // fill cursors
+  for (std::size_t k = 0; k < nchunks; ++k) {
+    for (const FoundPair& f : chunks_[k].found)
+      cand_all_[count_[f.owner]++] = {f.partner_id, f.partner};
+  }
+
+  // 3. Each owner's partners sorted by id and merged with its old list for the history.
+  count_.resize(n);
+  detail::for_each_chunk_balanced(n, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    ChunkOut& out = chunks_[chunk];
+    out.nbr.clear();
+    out.shear.clear();
+    out.roll.clear();
+    out.touch.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto cand_begin = cand_all_.begin() + static_cast<std::ptrdiff_t>(cand_off_[i]);
+      const auto cand_end = cand_all_.begin() + static_cast<std::ptrdiff_t>(cand_off_[i + 1]);
+      std::sort(cand_begin, cand_end);
       // Merge with the old list of this particle (both sorted by partner id).
       const std::size_t oi = permuted ? order[i] : i;
       std::uint32_t s = old_offsets_[oi];
       const std::uint32_t se = old_offsets_[oi + 1];
-      for (const auto& [pid, j] : cand) {
+      for (auto it = cand_begin; it != cand_end; ++it) {
+        const auto [pid, j] = *it;
         while (s < se && old_ids[old_neighbors_[s]] < pid)
           ++s;
         out.nbr.push_back(j);
@@ -316,7 +371,7 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
           out.touch.push_back(0);
         }
       }
-      count_[i] = static_cast<std::uint32_t>(cand.size());
+      count_[i] = cand_off_[i + 1] - cand_off_[i];
     }
   });
 
@@ -371,9 +426,9 @@ std::size_t NeighborList::bytes() const {
                   cap(x0_) + cap(y0_) + cap(z0_) + cap(cell_of_) + cap(cell_start_) +
                   cap(cell_items_) + cap(cell_data_) + cap(count_) + cap(old_offsets_) +
                   cap(old_neighbors_) + cap(old_shear_) + cap(old_roll_) + cap(old_touching_) +
-                  cap(old_ids_);
+                  cap(old_ids_) + cap(cand_off_) + cap(cand_all_);
   for (const auto& c : chunks_) {
-    b += cap(c.nbr) + cap(c.shear) + cap(c.roll) + cap(c.touch) + cap(c.candidates);
+    b += cap(c.nbr) + cap(c.shear) + cap(c.roll) + cap(c.touch) + cap(c.found);
   }
   return b;
 }

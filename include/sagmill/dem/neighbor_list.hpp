@@ -122,13 +122,20 @@ class NeighborList {
     std::uint32_t j;
   };
   std::vector<CellItem> cell_data_;  // cell_items_' particles, packed in cell order
+  struct FoundPair {
+    std::uint64_t partner_id;
+    std::uint32_t owner, partner;  // indices
+  };
   struct ChunkOut {
+    std::vector<FoundPair> found;  // pairs found by the chunk's particles, any owner
     std::vector<std::uint32_t> nbr;
     std::vector<Spring> shear;
     std::vector<Spring> roll;
     std::vector<std::uint8_t> touch;
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> candidates;
   };
+  // Found pairs by owner (CSR), partner id and index.
+  std::vector<std::uint32_t> cand_off_;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> cand_all_;
   std::vector<ChunkOut> chunks_;
   std::vector<std::uint32_t> count_;
   std::vector<std::uint32_t> old_offsets_;
