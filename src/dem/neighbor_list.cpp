@@ -412,6 +412,8 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     HugeVector<std::uint8_t>().swap(old_touching_);
     std::vector<std::uint64_t>().swap(old_ids_);
     std::vector<ChunkOut>().swap(chunks_);
+    std::vector<std::uint32_t>().swap(cand_off_);
+    std::vector<std::pair<std::uint64_t, std::uint32_t>>().swap(cand_all_);
   }
 
   x0_ = p.x;
