@@ -38,10 +38,13 @@ void for_each_chunk(std::size_t n, F&& f) {
 /// As for_each_chunk (each thread one contiguous block of chunks, so no two threads write
 /// the same cache lines), but the blocks hold equal shares of cost(chunk) instead of equal
 /// numbers of chunks: in a drum the dense charge sits on one side, and equal particle
-/// counts gave one thread 60 % of the pair work.
+/// counts gave one thread 60 % of the pair work. A thread's block starts at a multiple of
+/// `align` chunks, so that groups of `align` chunks run in order on one thread (the pair
+/// pass's reaction blocks); the split point nearest to the equal share is taken.
 /// `prefix` is the caller's scratch (kept between calls: no allocation per pass).
 template <class Cost, class F>
-void for_each_chunk_weighted(std::size_t n, std::vector<double>& prefix, Cost&& cost, F&& f) {
+void for_each_chunk_weighted(std::size_t n, std::vector<double>& prefix, Cost&& cost, F&& f,
+                             std::size_t align = 1) {
   const std::size_t chunks = chunk_count(n);
   auto run = [&](std::size_t c) {
     const std::size_t begin = c * kChunk;
@@ -60,11 +63,23 @@ void for_each_chunk_weighted(std::size_t n, std::vector<double>& prefix, Cost&& 
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    // This thread's block: the chunks whose cost prefix starts in its share.
+    // This thread's block starts at the group boundary whose cost prefix is nearest to
+    // its share (monotone in k, so the blocks neither overlap nor leave gaps).
+    const std::size_t groups = (chunks + align - 1) / align;
+    auto at = [&](std::size_t g) { return std::min(g * align, chunks); };
     auto first_at = [&](std::size_t k) {
       const double target = prefix[chunks] * static_cast<double>(k) / static_cast<double>(nt);
-      return static_cast<std::size_t>(std::lower_bound(prefix.begin(), prefix.end() - 1, target) -
-                                      prefix.begin());
+      std::size_t lo = 0, hi = groups;  // first boundary g with prefix[at(g)] >= target
+      while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        if (prefix[at(mid)] < target) {
+          lo = mid + 1;
+        } else {
+          hi = mid;
+        }
+      }
+      if (lo > 0 && target - prefix[at(lo - 1)] < prefix[at(lo)] - target) --lo;
+      return at(lo);
     };
     const std::size_t cb = t == 0 ? 0 : first_at(t);
     const std::size_t ce = t + 1 == nt ? chunks : first_at(t + 1);
