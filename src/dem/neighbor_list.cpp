@@ -327,12 +327,7 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     std::copy(out.touch.begin(), out.touch.end(), touching.begin() + static_cast<long>(at));
   });
 
-  // Transposed index, filled in slot order so every particle gathers in a fixed order.
-  bucket_sort(neighbors, n, partner_offsets, partner_slots);
-  reaction_index.resize(slots);
-  for (std::size_t k = 0; k < slots; ++k)
-    reaction_index[partner_slots[k]] = static_cast<std::uint32_t>(k);
-  reaction.assign(slots, PairReaction{});
+  build_reaction_index();
 
   // The previous list and the per-chunk buffers are only needed while building: give the
   // memory back (re-allocating at the next build costs less than holding it every step).
@@ -346,6 +341,35 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   x0_ = p.x;
   y0_ = p.y;
   z0_ = p.z;
+}
+
+void NeighborList::build_reaction_index() {
+  const std::size_t n = size(), slots = neighbors.size();
+  // Pairs across reaction blocks first (transposed, filled in slot order so that every
+  // particle gathers in a fixed order), then those within a block, whose place is unused.
+  partner_offsets.assign(n + 1, 0);
+  std::size_t cross = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
+      const std::uint32_t j = neighbors[s];
+      if (!same_block(i, j)) ++partner_offsets[j + 1], ++cross;
+    }
+  }
+  for (std::size_t j = 0; j < n; ++j)
+    partner_offsets[j + 1] += partner_offsets[j];
+  std::vector<std::uint32_t> fill(partner_offsets.begin(), partner_offsets.end() - 1);
+  partner_slots.resize(slots);
+  reaction_index.resize(slots);
+  auto within = static_cast<std::uint32_t>(cross);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
+      const std::uint32_t j = neighbors[s];
+      const std::uint32_t k = same_block(i, j) ? within++ : fill[j]++;
+      partner_slots[k] = s;
+      reaction_index[s] = k;
+    }
+  }
+  reaction.assign(slots, PairReaction{});
 }
 
 std::size_t NeighborList::bytes() const {

@@ -286,7 +286,7 @@ inline PairForceLanes evaluate_contact_lanes(const PairCoefficientLanes& c, cons
 
 /// What the force pass reads and writes: the packed particle state (`Pos`: x, y, z, r;
 /// `Dyn`: vx..vz, m, wx..wz, inertia), the pair table, the neighbour list's history and
-/// reactions, and the owners' force and torque sums.
+/// reactions across blocks, and the force and torque sums of owners and partners.
 template <class Pos, class Dyn>
 struct PairPass {
   const Pos* pos;
@@ -299,7 +299,7 @@ struct PairPass {
   PairReaction* reaction;
   const std::uint32_t* reaction_index;
   std::uint8_t* touching;
-  double* sum[6];                     ///< fx, fy, fz, tx, ty, tz of the owners
+  double* sum[6];                     ///< fx, fy, fz, tx, ty, tz
   double dt;                          ///< history step (0: evaluate without advancing)
   std::vector<ImpactEvent>* impacts;  ///< onsets are recorded here unless null
 };
@@ -319,8 +319,9 @@ struct PairPass {
 }
 
 /// Force pass over the touching pairs in `touch` found by the geometry pass, two
-/// at a time: contact law, reaction on the partner, history, the owner's sums (added in the
-/// order of the list), impact onsets. A function of its own so that the register allocation
+/// at a time: contact law, history, the owner's sums and the reaction on the partner (added
+/// to the partner's sums in the order of the list when both lie in one reaction block, else
+/// stored for the gather), impact onsets. A function of its own so that the register allocation
 /// of the geometry pass around it does not suffer from this one (and the reverse): inlined
 /// together, the geometry pass spilled its separation vector.
 template <RollingKind kRolling, class Pos, class Dyn>
@@ -390,12 +391,17 @@ template <RollingKind kRolling, class Pos, class Dyn>
     // comes between the two lanes' stores (everything live across it would be spilled).
     const auto finish = [&](auto lane_constant) __attribute__((always_inline)) {
       constexpr int l = decltype(lane_constant)::value;
-      const std::uint32_t sl = l == 0 ? sa : sb, il = l == 0 ? ia : ib;
+      const std::uint32_t sl = l == 0 ? sa : sb, il = l == 0 ? ia : ib, jl = l == 0 ? ja : jb;
       fx[il] += c.force.x[l], fy[il] += c.force.y[l], fz[il] += c.force.z[l];
       tx[il] += ti.x[l], ty[il] += ti.y[l], tz[il] += ti.z[l];
-      PairReaction& react = reaction[reaction_index[sl]];
-      store_lane(fj, l, react.f);
-      store_lane(tj, l, react.t);
+      if (NeighborList::same_block(il, jl)) {
+        fx[jl] += fj.x[l], fy[jl] += fj.y[l], fz[jl] += fj.z[l];
+        tx[jl] += tj.x[l], ty[jl] += tj.y[l], tz[jl] += tj.z[l];
+      } else {
+        PairReaction& react = reaction[reaction_index[sl]];
+        store_lane(fj, l, react.f);
+        store_lane(tj, l, react.t);
+      }
       store_lane(sh, l, shear[sl].v);
       if constexpr (kRolling == RollingKind::epsd) store_lane(rl, l, roll[sl].v);
     };

@@ -379,8 +379,12 @@ void Simulation::pair_forces(double dt) {
     return static_cast<double>(slots[e] - slots[b]) +
            4.0 * static_cast<double>(chunk_weight_contacts_[c]) + 3.0 * static_cast<double>(e - b);
   };
+  constexpr std::size_t kBlockChunks = NeighborList::kReactionBlock / detail::kChunk;
+  static_assert(NeighborList::kReactionBlock % detail::kChunk == 0,
+                "a reaction block is made of whole chunks");
   for_each_chunk_weighted(
-      n, cost_prefix_, cost, [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
+      n, cost_prefix_, cost,
+      [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
         // Everything the loop reads is a local of the chunk: through the lambda's captured
         // references the compiler must reload each pointer after every store (the byte-wide
         // `touching` store may alias anything), which cost ~15 % of the pair pass.
@@ -406,12 +410,16 @@ void Simulation::pair_forces(double dt) {
             settings_.periodic_z;  // minimum image in z (off: one predicted branch)
         const bool periodic = pz.enabled;
         std::size_t contacts = 0;
-        // Each particle's force and torque are summed in memory, contact by contact in slot
-        // order (the order a register sum would take), so that the contacts of different
-        // particles can share the force pass's two lanes.
-        for (std::size_t i = begin; i < end; ++i) {
-          fx[i] = fy[i] = fz[i] = 0.0;
-          tx[i] = ty[i] = tz[i] = 0.0;
+        // Each particle's force and torque are summed in memory, contact by contact in the
+        // slot order of its reaction block (owners and partners within the block alike), so
+        // that the contacts of different particles can share the force pass's two lanes. A
+        // block's pairs add to sums anywhere in the block: all of them are zeroed first.
+        if (chunk % kBlockChunks == 0) {
+          const std::size_t block_end = std::min(n, begin + NeighborList::kReactionBlock);
+          for (std::size_t i = begin; i < block_end; ++i) {
+            fx[i] = fy[i] = fz[i] = 0.0;
+            tx[i] = ty[i] = tz[i] = 0.0;
+          }
         }
         // The chunk's slots alternate between two passes: the geometry pass finds up to
         // kTouchBlock touching pairs (and clears the history of those that stopped touching),
@@ -462,11 +470,12 @@ void Simulation::pair_forces(double dt) {
             if (periodic) d.z = pz.image(d.z);
             const double cut = pi.r + pj.r;
             const double r2 = norm2(d);
+            const bool across = !NeighborList::same_block(i, j);
             if (r2 >= cut * cut) {
               if (touching[s]) {
                 shear[s] = Spring{};
                 if constexpr (kRolling == RollingKind::epsd) roll[s] = Spring{};
-                reaction[reaction_index[s]] = PairReaction{};
+                if (across) reaction[reaction_index[s]] = PairReaction{};
                 touching[s] = 0;
               }
               continue;
@@ -474,7 +483,7 @@ void Simulation::pair_forces(double dt) {
             // What the force pass will read of a touching pair, fetched now: it comes up to
             // kTouchBlock pairs later.
             __builtin_prefetch(&dyn[j]);
-            __builtin_prefetch(&reaction[reaction_index[s]], 1);
+            if (across) __builtin_prefetch(&reaction[reaction_index[s]], 1);
             const double r = std::sqrt(r2);
             const Vec3 n = d * (1.0 / r);
             touch.push(s, static_cast<std::uint32_t>(i), j, r, n);
@@ -488,7 +497,8 @@ void Simulation::pair_forces(double dt) {
           contacts += touch.size;
         }
         chunk_contacts_[chunk] = contacts;
-      });
+      },
+      kBlockChunks);
 }
 
 // Out of line: most particles touch no wall, and inlined this would crowd the gather loop.

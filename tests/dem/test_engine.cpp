@@ -382,4 +382,49 @@ TEST(Determinism, BitIdenticalForOneAndTwoThreads) {
   }
 }
 
+// Several reaction blocks with contacts within and across them, run on 1, 2 and 3 threads:
+// the thread split differs each time, so a block split between threads (or a sum whose
+// order followed the threads) would change the bits.
+TEST(Determinism, ReactionBlocksGiveTheSameBitsForAnyThreadCount) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    SimulationSettings s;
+    s.reorder_every = 2;
+    auto sim = std::make_unique<Simulation>(s, table1(pair(0.5, 0.5, 0.05)));
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    constexpr int kSide = 18;  // 5832 spheres: 6 blocks of NeighborList::kReactionBlock
+    for (int i = 0; i < kSide; ++i) {
+      for (int j = 0; j < kSide; ++j) {
+        for (int k = 0; k < kSide; ++k) {
+          sim->add_particle({{0.062 * (i - 8.5), 0.062 * (j - 8.5), 0.062 * (k - 8.5)},
+                             {u(rng), u(rng), u(rng)},
+                             {u(rng), u(rng), u(rng)},
+                             0.03 + 0.002 * u(rng),
+                             kOre});
+        }
+      }
+    }
+    sim->add_wall(
+        std::make_unique<BoxWall>(Vec3{-0.56, -0.56, -0.56}, Vec3{0.56, 1.0, 0.56}, kLiner));
+    sim->step(200);
+    EXPECT_GT(sim->reorders(), 1u);
+    return sim;
+  };
+  const auto one = run(1);
+  const auto& nl = one->neighbor_list();
+  ASSERT_GT(one->particles().size(), 4 * NeighborList::kReactionBlock);
+  const std::size_t across = nl.partner_offsets.back();
+  EXPECT_GT(across, nl.pair_count() / 20);  // pairs across blocks ...
+  EXPECT_LT(across, nl.pair_count() / 2);   // ... and within them
+  EXPECT_GT(one->contact_count(), 2000u);
+  for (const int threads : {2, 3}) {
+    const auto other = run(threads);
+    expect_same_particle_bytes(one->particles(), other->particles(),
+                               std::to_string(threads) + " threads");
+    EXPECT_EQ(one->kinetic_energy(), other->kinetic_energy());
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
 }  // namespace

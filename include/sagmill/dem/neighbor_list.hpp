@@ -99,17 +99,32 @@ class NeighborList {
   HugeVector<Spring> shear;
   HugeVector<Spring> roll;
   HugeVector<std::uint8_t> touching;  ///< 1 if the pair was in contact at the last force pass
-  // Reactions are stored in partner order (slot s writes reaction[reaction_index[s]]), so
-  // that the gather streams through them instead of chasing slots whose cache lines the
-  // pair pass evicted long ago.
+  /// Particles are grouped in reaction blocks of this many consecutive indices (a compact
+  /// region, in Morton order), independent of the thread count. The force pass runs a
+  /// block on one thread and adds a pair's reaction straight to the partner's sums when
+  /// both lie in the same block; only pairs across blocks go through `reaction`. So each
+  /// particle's sum has one order, fixed by the data, and the 10^5+ particle beds no
+  /// longer stream a 48-byte reaction per listed pair through memory twice.
+  static constexpr std::size_t kReactionBlock = 1024;
+  static bool same_block(std::size_t i, std::size_t j) {
+    return i / kReactionBlock == j / kReactionBlock;
+  }
+  // Reactions of the pairs across blocks, stored in partner order (slot s writes
+  // reaction[reaction_index[s]]), so that the gather streams through them instead of
+  // chasing slots whose cache lines the pair pass evicted long ago. Only the first
+  // partner_offsets.back() entries are used; the array keeps one entry per slot because
+  // that is what the checkpoint format checks.
   HugeVector<PairReaction> reaction;
-  HugeVector<std::uint32_t> reaction_index;
-  // Transposed CSR: the slots where particle j is the partner, in slot order; reaction[k]
-  // for k in [partner_offsets[j], partner_offsets[j+1]) is what particle j receives.
+  HugeVector<std::uint32_t> reaction_index;  ///< a slot's place in partner_slots
+  // Transposed CSR of the pairs across blocks: the slots where particle j is the partner,
+  // in slot order; reaction[k] for k in [partner_offsets[j], partner_offsets[j+1]) is what
+  // particle j receives. partner_slots continues with the slots within a block (slot order).
   std::vector<std::uint32_t> partner_offsets;
   HugeVector<std::uint32_t> partner_slots;
 
  private:
+  void build_reaction_index();
+
   std::vector<double> x0_, y0_, z0_;  // positions at the last build
   // Cell grid scratch, kept to avoid reallocating at every build.
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_;
