@@ -206,9 +206,12 @@ class Simulation {
   void sync_soa();
   void compute_forces(double dt_history, double kick, bool drift);
   template <RollingKind kRolling>
-  void pair_forces(double dt_history);
+  void pair_forces(double dt_history, double kick, bool drift, bool lazy);
   template <RollingKind kRolling>
   void gather_forces(double dt_history, double kick, bool drift, bool lazy);
+  template <RollingKind kRolling, bool kDeferred>
+  void integrate_chunk(std::size_t chunk, std::size_t begin, std::size_t end, double dt_history,
+                       double kick, bool drift, bool lazy);
   template <RollingKind kRolling>
   void wall_forces(std::size_t chunk, std::size_t i, double dt_history, Scratch& sc, Vec3& f,
                    Vec3& t);
