@@ -299,7 +299,8 @@ struct PairPass {
   PairReaction* reaction;
   const std::uint32_t* reaction_index;
   std::uint8_t* touching;
-  double* sum[6];                     ///< fx, fy, fz, tx, ty, tz
+  double* sum[6];                     ///< fx, fy, fz, tx, ty, tz of the block's particles
+  std::uint32_t base;                 ///< the block's first particle: sum[k][i - base]
   double dt;                          ///< history step (0: evaluate without advancing)
   std::vector<ImpactEvent>* impacts;  ///< onsets are recorded here unless null
 };
@@ -338,6 +339,7 @@ template <RollingKind kRolling, class Pos, class Dyn>
   std::uint8_t* touching = p.touching;
   double *fx = p.sum[0], *fy = p.sum[1], *fz = p.sum[2];
   double *tx = p.sum[3], *ty = p.sum[4], *tz = p.sum[5];
+  const std::uint32_t base = p.base;
   const double dt = p.dt;
   std::vector<ImpactEvent>* impacts = p.impacts;
   const std::uint32_t n_touch = touch.size;
@@ -392,11 +394,13 @@ template <RollingKind kRolling, class Pos, class Dyn>
     const auto finish = [&](auto lane_constant) __attribute__((always_inline)) {
       constexpr int l = decltype(lane_constant)::value;
       const std::uint32_t sl = l == 0 ? sa : sb, il = l == 0 ? ia : ib, jl = l == 0 ? ja : jb;
-      fx[il] += c.force.x[l], fy[il] += c.force.y[l], fz[il] += c.force.z[l];
-      tx[il] += ti.x[l], ty[il] += ti.y[l], tz[il] += ti.z[l];
+      const std::uint32_t oi = il - base;
+      fx[oi] += c.force.x[l], fy[oi] += c.force.y[l], fz[oi] += c.force.z[l];
+      tx[oi] += ti.x[l], ty[oi] += ti.y[l], tz[oi] += ti.z[l];
       if (NeighborList::same_block(il, jl)) {
-        fx[jl] += fj.x[l], fy[jl] += fj.y[l], fz[jl] += fj.z[l];
-        tx[jl] += tj.x[l], ty[jl] += tj.y[l], tz[jl] += tj.z[l];
+        const std::uint32_t oj = jl - base;
+        fx[oj] += fj.x[l], fy[oj] += fj.y[l], fz[oj] += fj.z[l];
+        tx[oj] += tj.x[l], ty[oj] += tj.y[l], tz[oj] += tj.z[l];
       } else {
         PairReaction& react = reaction[reaction_index[sl]];
         store_lane(fj, l, react.f);

@@ -26,6 +26,9 @@ using detail::TouchList;
 
 struct Simulation::Scratch {
   std::vector<WallContact> contacts;
+  // Force and torque sums of the reaction block that this thread's pair pass is on: they
+  // stay in cache, and only those of particles left to the gather go to memory.
+  std::vector<double> sums = std::vector<double>(6 * NeighborList::kReactionBlock);
 };
 
 namespace {
@@ -293,6 +296,7 @@ void Simulation::compute_forces(double dt_history, double kick, bool drift) {
   chunk_contacts_.assign(chunks, 0);
   chunk_moved2_.assign(chunks, 0.0);
   wall_count_.resize(p_.size());
+  deferred_sums_.resize(p_.size());
   if (wall_chunk_out_.size() < chunks) wall_chunk_out_.resize(chunks);
   if (impacts_.size() < chunks) impacts_.resize(chunks);
   // The caller may have raised the thread count since the last pass.
@@ -404,8 +408,12 @@ void Simulation::pair_forces(double dt, double kick, bool drift, bool lazy) {
         constexpr std::size_t kPrefetch = 8;
         const KernelDyn* dyn = kdyn_.data();
         const std::int32_t* mat = p_.material.data();
-        double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
-        double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
+        const std::size_t block_begin = chunk / kBlockChunks * NeighborList::kReactionBlock;
+        double* const sum_base =
+            scratch_[static_cast<std::size_t>(omp_get_thread_num())]->sums.data();
+        constexpr std::size_t kB = NeighborList::kReactionBlock;
+        double *fx = sum_base, *fy = sum_base + kB, *fz = sum_base + 2 * kB;
+        double *tx = sum_base + 3 * kB, *ty = sum_base + 4 * kB, *tz = sum_base + 5 * kB;
         const PeriodicZ pz =
             settings_.periodic_z;  // minimum image in z (off: one predicted branch)
         const bool periodic = pz.enabled;
@@ -414,13 +422,7 @@ void Simulation::pair_forces(double dt, double kick, bool drift, bool lazy) {
         // slot order of its reaction block (owners and partners within the block alike), so
         // that the contacts of different particles can share the force pass's two lanes. A
         // block's pairs add to sums anywhere in the block: all of them are zeroed first.
-        if (chunk % kBlockChunks == 0) {
-          const std::size_t block_end = std::min(n, begin + NeighborList::kReactionBlock);
-          for (std::size_t i = begin; i < block_end; ++i) {
-            fx[i] = fy[i] = fz[i] = 0.0;
-            tx[i] = ty[i] = tz[i] = 0.0;
-          }
-        }
+        if (chunk % kBlockChunks == 0) std::fill(sum_base, sum_base + 6 * kB, 0.0);
         // The chunk's slots alternate between two passes: the geometry pass finds up to
         // kTouchBlock touching pairs (and clears the history of those that stopped touching),
         // the force pass evaluates the contact law on that compact list, two pairs at a time.
@@ -435,6 +437,7 @@ void Simulation::pair_forces(double dt, double kick, bool drift, bool lazy) {
                                                   reaction_index,
                                                   touching,
                                                   {fx, fy, fz, tx, ty, tz},
+                                                  static_cast<std::uint32_t>(block_begin),
                                                   dt,
                                                   record ? &impacts_[chunk] : nullptr};
         // The chunk's first pair (in slot order) whose overlap is beyond the limit.
@@ -507,8 +510,9 @@ void Simulation::pair_forces(double dt, double kick, bool drift, bool lazy) {
           if (!faults_[c].what.empty()) return;
         }
         for (std::size_t c = first; c <= chunk; ++c) {
-          integrate_chunk<kRolling, false>(
-              c, c * detail::kChunk, std::min(n, (c + 1) * detail::kChunk), dt, kick, drift, lazy);
+          integrate_chunk<kRolling, false>(c, c * detail::kChunk,
+                                           std::min(n, (c + 1) * detail::kChunk), dt, kick, drift,
+                                           lazy, sum_base + (c - first) * detail::kChunk);
         }
       },
       kBlockChunks);
@@ -598,7 +602,7 @@ void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
   };
   for_each_chunk_weighted(
       n, cost_prefix_, cost, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
-        integrate_chunk<kRolling, true>(chunk, begin, end, dt, kick, drift, lazy);
+        integrate_chunk<kRolling, true>(chunk, begin, end, dt, kick, drift, lazy, nullptr);
       });
 }
 
@@ -608,7 +612,7 @@ void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
 // their block's pair pass). Either way each particle's arithmetic is the same.
 template <RollingKind kRolling, bool kDeferred>
 void Simulation::integrate_chunk(std::size_t chunk, std::size_t begin, std::size_t end, double dt,
-                                 double kick, bool drift, bool lazy) {
+                                 double kick, bool drift, bool lazy, const double* sums) {
   const bool many_walls = walls_.size() > 64;
   // Everything in locals, as in pair_forces; the rare wall contacts live in wall_forces so
   // that this loop keeps its registers.
@@ -634,9 +638,26 @@ void Simulation::integrate_chunk(std::size_t chunk, std::size_t begin, std::size
   Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
   double moved2 = 0.0;
   if constexpr (kDeferred) wall_chunk_out_[chunk].clear();  // walls come here only
+  // The pair sums of the particles left to the gather, packed at the chunk's start in
+  // particle order.
+  PairReaction* deferred_sum = deferred_sums_.data() + chunk * detail::kChunk;
+  constexpr std::size_t kB = NeighborList::kReactionBlock;
   for (std::size_t i = begin; i < end; ++i) {
-    if ((poff[i] != poff[i + 1] || wall_reach[i] != 0 || many_walls) != kDeferred) continue;
-    Vec3 f{fx[i], fy[i], fz[i]}, t{tx[i], ty[i], tz[i]};
+    const bool deferred = poff[i] != poff[i + 1] || wall_reach[i] != 0 || many_walls;
+    Vec3 f, t;
+    if constexpr (kDeferred) {
+      if (!deferred) continue;
+      const PairReaction& d = *deferred_sum++;
+      f = Vec3{d.f[0], d.f[1], d.f[2]}, t = Vec3{d.t[0], d.t[1], d.t[2]};
+    } else {
+      const std::size_t o = i - begin;  // `sums` starts at the chunk
+      f = Vec3{sums[o], sums[kB + o], sums[2 * kB + o]};
+      t = Vec3{sums[3 * kB + o], sums[4 * kB + o], sums[5 * kB + o]};
+      if (deferred) {
+        *deferred_sum++ = PairReaction{{f.x, f.y, f.z}, {t.x, t.y, t.z}};
+        continue;
+      }
+    }
     for (std::uint32_t k = poff[i]; k < poff[i + 1]; ++k) {
       f += Vec3{reaction[k].f[0], reaction[k].f[1], reaction[k].f[2]};
       t += Vec3{reaction[k].t[0], reaction[k].t[1], reaction[k].t[2]};
@@ -792,8 +813,8 @@ double Simulation::potential_energy() const {
 std::size_t Simulation::memory_bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t b = p_.bytes() + nl_.bytes() + cap(kpos_) + cap(kdyn_) + cap(index_of_id_) +
-                  cap(order_) + cap(wall_offsets_) + cap(wall_entries_) + cap(wall_count_) +
-                  cap(wall_reach_);
+                  cap(order_) + cap(deferred_sums_) + cap(wall_offsets_) + cap(wall_entries_) +
+                  cap(wall_count_) + cap(wall_reach_);
   for (const auto& c : wall_chunk_out_)
     b += cap(c);
   return b;

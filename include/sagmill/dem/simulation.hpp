@@ -211,7 +211,7 @@ class Simulation {
   void gather_forces(double dt_history, double kick, bool drift, bool lazy);
   template <RollingKind kRolling, bool kDeferred>
   void integrate_chunk(std::size_t chunk, std::size_t begin, std::size_t end, double dt_history,
-                       double kick, bool drift, bool lazy);
+                       double kick, bool drift, bool lazy, const double* sums);
   template <RollingKind kRolling>
   void wall_forces(std::size_t chunk, std::size_t i, double dt_history, Scratch& sc, Vec3& f,
                    Vec3& t);
@@ -233,6 +233,9 @@ class Simulation {
   NeighborList nl_;
   HugeVector<KernelPos> kpos_;
   HugeVector<KernelDyn> kdyn_;
+  // Pair sums of the particles whose integration waits for the whole pair pass (see
+  // integrate_chunk); chunk c's are packed from index c * kChunk.
+  HugeVector<PairReaction> deferred_sums_;
   std::vector<std::uint32_t> order_;
   // Wall contact history, CSR by particle index, and per-chunk output of the next step.
   std::vector<std::uint32_t> wall_offsets_;
