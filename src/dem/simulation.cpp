@@ -473,11 +473,12 @@ void Simulation::pair_forces(double dt, double kick, bool drift, bool lazy) {
             if (periodic) d.z = pz.image(d.z);
             const double cut = pi.r + pj.r;
             const double r2 = norm2(d);
+            const bool across = !NeighborList::same_block(i, j);
             if (r2 >= cut * cut) {
               if (touching[s]) {
                 shear[s] = Spring{};
                 if constexpr (kRolling == RollingKind::epsd) roll[s] = Spring{};
-                if (!NeighborList::same_block(i, j)) reaction[reaction_index[s]] = PairReaction{};
+                if (across) reaction[reaction_index[s]] = PairReaction{};
                 touching[s] = 0;
               }
               continue;
@@ -485,6 +486,7 @@ void Simulation::pair_forces(double dt, double kick, bool drift, bool lazy) {
             // What the force pass will read of a touching pair, fetched now: it comes up to
             // kTouchBlock pairs later.
             __builtin_prefetch(&dyn[j]);
+            if (across) __builtin_prefetch(&reaction[reaction_index[s]], 1);
             const double r = std::sqrt(r2);
             const Vec3 n = d * (1.0 / r);
             touch.push(s, static_cast<std::uint32_t>(i), j, r, n);
