@@ -286,7 +286,7 @@ inline PairForceLanes evaluate_contact_lanes(const PairCoefficientLanes& c, cons
 
 /// What the force pass reads and writes: the packed particle state (`Pos`: x, y, z, r;
 /// `Dyn`: vx..vz, m, wx..wz, inertia), the pair table, the neighbour list's history and
-/// reactions, and the owners' force and torque sums.
+/// reactions across blocks, and the force and torque sums of owners and partners.
 template <class Pos, class Dyn>
 struct PairPass {
   const Pos* pos;
@@ -299,7 +299,8 @@ struct PairPass {
   PairReaction* reaction;
   const std::uint32_t* reaction_index;
   std::uint8_t* touching;
-  double* sum[6];                     ///< fx, fy, fz, tx, ty, tz of the owners
+  double* sum[6];                     ///< fx, fy, fz, tx, ty, tz of the block's particles
+  std::uint32_t base;                 ///< the block's first particle: sum[k][i - base]
   double dt;                          ///< history step (0: evaluate without advancing)
   std::vector<ImpactEvent>* impacts;  ///< onsets are recorded here unless null
 };
@@ -319,8 +320,9 @@ struct PairPass {
 }
 
 /// Force pass over the touching pairs in `touch` found by the geometry pass, two
-/// at a time: contact law, reaction on the partner, history, the owner's sums (added in the
-/// order of the list), impact onsets. A function of its own so that the register allocation
+/// at a time: contact law, history, the owner's sums and the reaction on the partner (added
+/// to the partner's sums in the order of the list when both lie in one reaction block, else
+/// stored for the gather), impact onsets. A function of its own so that the register allocation
 /// of the geometry pass around it does not suffer from this one (and the reverse): inlined
 /// together, the geometry pass spilled its separation vector.
 template <RollingKind kRolling, class Pos, class Dyn>
@@ -337,6 +339,7 @@ template <RollingKind kRolling, class Pos, class Dyn>
   std::uint8_t* touching = p.touching;
   double *fx = p.sum[0], *fy = p.sum[1], *fz = p.sum[2];
   double *tx = p.sum[3], *ty = p.sum[4], *tz = p.sum[5];
+  const std::uint32_t base = p.base;
   const double dt = p.dt;
   std::vector<ImpactEvent>* impacts = p.impacts;
   const std::uint32_t n_touch = touch.size;
@@ -390,12 +393,19 @@ template <RollingKind kRolling, class Pos, class Dyn>
     // comes between the two lanes' stores (everything live across it would be spilled).
     const auto finish = [&](auto lane_constant) __attribute__((always_inline)) {
       constexpr int l = decltype(lane_constant)::value;
-      const std::uint32_t sl = l == 0 ? sa : sb, il = l == 0 ? ia : ib;
-      fx[il] += c.force.x[l], fy[il] += c.force.y[l], fz[il] += c.force.z[l];
-      tx[il] += ti.x[l], ty[il] += ti.y[l], tz[il] += ti.z[l];
-      PairReaction& react = reaction[reaction_index[sl]];
-      store_lane(fj, l, react.f);
-      store_lane(tj, l, react.t);
+      const std::uint32_t sl = l == 0 ? sa : sb, il = l == 0 ? ia : ib, jl = l == 0 ? ja : jb;
+      const std::uint32_t oi = il - base;
+      fx[oi] += c.force.x[l], fy[oi] += c.force.y[l], fz[oi] += c.force.z[l];
+      tx[oi] += ti.x[l], ty[oi] += ti.y[l], tz[oi] += ti.z[l];
+      if (NeighborList::same_block(il, jl)) {
+        const std::uint32_t oj = jl - base;
+        fx[oj] += fj.x[l], fy[oj] += fj.y[l], fz[oj] += fj.z[l];
+        tx[oj] += tj.x[l], ty[oj] += tj.y[l], tz[oj] += tj.z[l];
+      } else {
+        PairReaction& react = reaction[reaction_index[sl]];
+        store_lane(fj, l, react.f);
+        store_lane(tj, l, react.t);
+      }
       store_lane(sh, l, shear[sl].v);
       if constexpr (kRolling == RollingKind::epsd) store_lane(rl, l, roll[sl].v);
     };

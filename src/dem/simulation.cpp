@@ -26,6 +26,9 @@ using detail::TouchList;
 
 struct Simulation::Scratch {
   std::vector<WallContact> contacts;
+  // Force and torque sums of the reaction block that this thread's pair pass is on: they
+  // stay in cache, and only those of particles left to the gather go to memory.
+  std::vector<double> sums = std::vector<double>(6 * NeighborList::kReactionBlock);
 };
 
 namespace {
@@ -305,6 +308,7 @@ void Simulation::compute_forces(double dt_history, double kick, bool drift) {
   chunk_contacts_.assign(chunks, 0);
   chunk_moved2_.assign(chunks, 0.0);
   wall_count_.resize(p_.size());
+  deferred_sums_.resize(p_.size());
   if (wall_chunk_out_.size() < chunks) wall_chunk_out_.resize(chunks);
   if (impacts_.size() < chunks) impacts_.resize(chunks);
   // The caller may have raised the thread count since the last pass.
@@ -316,17 +320,17 @@ void Simulation::compute_forces(double dt_history, double kick, bool drift) {
     wall_material_[w] = walls_[w]->material();
   switch (model_.rolling()) {
     case RollingKind::none:
-      pair_forces<RollingKind::none>(dt_history);
+      pair_forces<RollingKind::none>(dt_history, kick, drift, lazy);
       check_faults();
       gather_forces<RollingKind::none>(dt_history, kick, drift, lazy);
       break;
     case RollingKind::cdt:
-      pair_forces<RollingKind::cdt>(dt_history);
+      pair_forces<RollingKind::cdt>(dt_history, kick, drift, lazy);
       check_faults();
       gather_forces<RollingKind::cdt>(dt_history, kick, drift, lazy);
       break;
     case RollingKind::epsd:
-      pair_forces<RollingKind::epsd>(dt_history);
+      pair_forces<RollingKind::epsd>(dt_history, kick, drift, lazy);
       check_faults();
       gather_forces<RollingKind::epsd>(dt_history, kick, drift, lazy);
       break;
@@ -380,7 +384,7 @@ std::string Simulation::overlap_fault(std::size_t i, const std::string& other, d
 }
 
 template <RollingKind kRolling>
-void Simulation::pair_forces(double dt) {
+void Simulation::pair_forces(double dt, double kick, bool drift, bool lazy) {
   // dt by value: captured by reference it was reloaded through two pointers per contact.
   // Cost of a chunk: its listed pairs, its touching pairs (several times dearer) and its
   // particles. Only the split between threads depends on it, never a result.
@@ -391,9 +395,13 @@ void Simulation::pair_forces(double dt) {
     return static_cast<double>(slots[e] - slots[b]) +
            4.0 * static_cast<double>(chunk_weight_contacts_[c]) + 3.0 * static_cast<double>(e - b);
   };
+  constexpr std::size_t kBlockChunks = NeighborList::kReactionBlock / detail::kChunk;
+  static_assert(NeighborList::kReactionBlock % detail::kChunk == 0,
+                "a reaction block is made of whole chunks");
   if (!pair_split_) pair_split_ = std::make_unique<detail::ThreadSplit>();
   for_each_chunk_weighted(
-      n, *pair_split_, cost, [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
+      n, *pair_split_, cost,
+      [&, dt](std::size_t chunk, std::size_t begin, std::size_t end) {
         // Everything the loop reads is a local of the chunk: through the lambda's captured
         // references the compiler must reload each pointer after every store (the byte-wide
         // `touching` store may alias anything), which cost ~15 % of the pair pass.
@@ -413,19 +421,21 @@ void Simulation::pair_forces(double dt) {
         constexpr std::size_t kPrefetch = 8;
         const KernelDyn* dyn = kdyn_.data();
         const std::int32_t* mat = p_.material.data();
-        double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
-        double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
+        const std::size_t block_begin = chunk / kBlockChunks * NeighborList::kReactionBlock;
+        double* const sum_base =
+            scratch_[static_cast<std::size_t>(omp_get_thread_num())]->sums.data();
+        constexpr std::size_t kB = NeighborList::kReactionBlock;
+        double *fx = sum_base, *fy = sum_base + kB, *fz = sum_base + 2 * kB;
+        double *tx = sum_base + 3 * kB, *ty = sum_base + 4 * kB, *tz = sum_base + 5 * kB;
         const PeriodicZ pz =
             settings_.periodic_z;  // minimum image in z (off: one predicted branch)
         const bool periodic = pz.enabled;
         std::size_t contacts = 0;
-        // Each particle's force and torque are summed in memory, contact by contact in slot
-        // order (the order a register sum would take), so that the contacts of different
-        // particles can share the force pass's two lanes.
-        for (std::size_t i = begin; i < end; ++i) {
-          fx[i] = fy[i] = fz[i] = 0.0;
-          tx[i] = ty[i] = tz[i] = 0.0;
-        }
+        // Each particle's force and torque are summed in memory, contact by contact in the
+        // slot order of its reaction block (owners and partners within the block alike), so
+        // that the contacts of different particles can share the force pass's two lanes. A
+        // block's pairs add to sums anywhere in the block: all of them are zeroed first.
+        if (chunk % kBlockChunks == 0) std::fill(sum_base, sum_base + 6 * kB, 0.0);
         // The chunk's slots alternate between two passes: the geometry pass finds up to
         // kTouchBlock touching pairs (and clears the history of those that stopped touching),
         // the force pass evaluates the contact law on that compact list, two pairs at a time.
@@ -440,6 +450,7 @@ void Simulation::pair_forces(double dt) {
                                                   reaction_index,
                                                   touching,
                                                   {fx, fy, fz, tx, ty, tz},
+                                                  static_cast<std::uint32_t>(block_begin),
                                                   dt,
                                                   record ? &impacts_[chunk] : nullptr};
         // The chunk's first pair (in slot order) whose overlap is beyond the limit.
@@ -475,11 +486,12 @@ void Simulation::pair_forces(double dt) {
             if (periodic) d.z = pz.image(d.z);
             const double cut = pi.r + pj.r;
             const double r2 = norm2(d);
+            const bool across = !NeighborList::same_block(i, j);
             if (r2 >= cut * cut) {
               if (touching[s]) {
                 shear[s] = Spring{};
                 if constexpr (kRolling == RollingKind::epsd) roll[s] = Spring{};
-                reaction[reaction_index[s]] = PairReaction{};
+                if (across) reaction[reaction_index[s]] = PairReaction{};
                 touching[s] = 0;
               }
               continue;
@@ -487,7 +499,7 @@ void Simulation::pair_forces(double dt) {
             // What the force pass will read of a touching pair, fetched now: it comes up to
             // kTouchBlock pairs later.
             __builtin_prefetch(&dyn[j]);
-            __builtin_prefetch(&reaction[reaction_index[s]], 1);
+            if (across) __builtin_prefetch(&reaction[reaction_index[s]], 1);
             const double r = std::sqrt(r2);
             const Vec3 n = d * (1.0 / r);
             touch.push(s, static_cast<std::uint32_t>(i), j, r, n);
@@ -501,7 +513,22 @@ void Simulation::pair_forces(double dt) {
           contacts += touch.size;
         }
         chunk_contacts_[chunk] = contacts;
-      });
+        // A block's sums are complete once its last chunk is done, except for the reactions
+        // from other blocks: particles that receive none are integrated now, while the
+        // block is still in cache. No other block reads them: they are nobody's partner
+        // across blocks. (Not after an overlap fault, which stops the step before the kick.)
+        if ((chunk + 1) % kBlockChunks != 0 && end != n) return;
+        const std::size_t first = chunk - chunk % kBlockChunks;
+        for (std::size_t c = first; c <= chunk; ++c) {
+          if (!faults_[c].what.empty()) return;
+        }
+        for (std::size_t c = first; c <= chunk; ++c) {
+          integrate_chunk<kRolling, false>(c, c * detail::kChunk,
+                                           std::min(n, (c + 1) * detail::kChunk), dt, kick, drift,
+                                           lazy, sum_base + (c - first) * detail::kChunk);
+        }
+      },
+      kBlockChunks);
 }
 
 // Out of line: most particles touch no wall, and inlined this would crowd the gather loop.
@@ -575,9 +602,10 @@ template <RollingKind kRolling>
 
 template <RollingKind kRolling>
 void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
-  const bool many_walls = walls_.size() > 64;
-  // Static blocks (each core reads what it wrote in the pair pass) of equal cost: reactions
-  // to add, particles, and the wall calls of spheres a wall can reach (dear for the mesh).
+  // What the pair pass left: the particles that receive reactions from other blocks or may
+  // touch a wall. Static blocks (each core reads what it wrote in the pair pass) of equal
+  // cost: reactions to add, particles, and the wall calls of spheres a wall can reach (dear
+  // for the mesh).
   const std::uint32_t* partner_at = nl_.partner_offsets.data();
   const std::size_t n = p_.size();
   auto cost = [&](std::size_t c) {
@@ -588,79 +616,107 @@ void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
   if (!gather_split_) gather_split_ = std::make_unique<detail::ThreadSplit>();
   for_each_chunk_weighted(
       n, *gather_split_, cost, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
-        // Locals, not captured references, for the same reason as in pair_forces; the rare
-        // wall contacts live in wall_forces so that this loop keeps its registers.
-        const Vec3 g = settings_.gravity;
-        const double step = dt_, half_kick = kick;
-        const bool drift_too = drift;
-        // Between the steps of one step(n) call nothing reads the SoA state or the total
-        // forces unless a hook that reads them is set: skip those stores (120 bytes per
-        // particle-step of memory traffic); sync_soa() restores them before a rebuild, and the last
-        // step stores all.
-        const bool store = !lazy;
-        const std::uint32_t* poff = nl_.partner_offsets.data();
-        const PairReaction* reaction = nl_.reaction.data();
-        const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
-        const std::uint64_t* wall_reach = wall_reach_.data();
-        std::uint32_t* wall_count = wall_count_.data();
-        double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
-        double *vx = p_.vx.data(), *vy = p_.vy.data(), *vz = p_.vz.data();
-        double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
-        double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
-        double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
-        KernelPos* kpos = kpos_.data();
-        KernelDyn* kdyn = kdyn_.data();
-        Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-        double moved2 = 0.0;
-        wall_chunk_out_[chunk].clear();
-        for (std::size_t i = begin; i < end; ++i) {
-          Vec3 f{fx[i], fy[i], fz[i]}, t{tx[i], ty[i], tz[i]};
-          for (std::uint32_t k = poff[i]; k < poff[i + 1]; ++k) {
-            f += Vec3{reaction[k].f[0], reaction[k].f[1], reaction[k].f[2]};
-            t += Vec3{reaction[k].t[0], reaction[k].t[1], reaction[k].t[2]};
-          }
-          if (wall_reach[i] != 0 || many_walls) {
-            wall_forces<kRolling>(chunk, i, dt, sc, f, t);
-          } else {
-            wall_count[i] = 0;
-          }
-          // The state comes from the packed copies (the same values as the SoA arrays, two
-          // cache-line streams instead of twelve: at 1e5+ particles the prefetcher cannot
-          // follow that many), is updated in registers and stored once.
-          const KernelPos pk = kpos[i];
-          const KernelDyn dk = kdyn[i];
-          const double ri = pk.r, mi = dk.m, ii = dk.inertia;
-          f += g * mi;
-          if (store) {
-            fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
-            tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
-          }
-          const double a = half_kick / mi, b = half_kick / ii;
-          const Vec3 xi{pk.x, pk.y, pk.z};
-          Vec3 v{dk.vx, dk.vy, dk.vz}, w{dk.wx, dk.wy, dk.wz};
-          if (half_kick > 0.0) {
-            v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
-            w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
-          }
-          if (!(finite(xi) && finite(v) && finite(w))) non_finite_fault(chunk, i, v, w);
-          if (drift_too) {
-            v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
-            w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
-            const Vec3 xn{xi.x + step * v.x, xi.y + step * v.y, xi.z + step * v.z};
-            if (store) x[i] = xn.x, y[i] = xn.y, z[i] = xn.z;
-            kpos[i] = {xn.x, xn.y, xn.z, ri};
-            kdyn[i] = {v.x, v.y, v.z, mi, w.x, w.y, w.z, ii};
-            const double dx = xn.x - x0[i], dy = xn.y - y0[i], dz = xn.z - z0[i];
-            moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
-          }
-          if (store) {
-            if (!drift_too) x[i] = xi.x, y[i] = xi.y, z[i] = xi.z;  // stale after lazy steps
-            vx[i] = v.x, vy[i] = v.y, vz[i] = v.z;
-            wx[i] = w.x, wy[i] = w.y, wz[i] = w.z;
-          }
-        }
-        chunk_moved2_[chunk] = moved2;
+        integrate_chunk<kRolling, true>(chunk, begin, end, dt, kick, drift, lazy, nullptr);
       });
+}
+
+// Total force and torque (the pair sums, reactions from other blocks, walls, gravity), kick
+// and drift of the chunk's particles that are `kDeferred`: those that receive reactions from
+// other blocks or may touch a wall (after the whole pair pass), or the others (right after
+// their block's pair pass). Either way each particle's arithmetic is the same.
+template <RollingKind kRolling, bool kDeferred>
+void Simulation::integrate_chunk(std::size_t chunk, std::size_t begin, std::size_t end, double dt,
+                                 double kick, bool drift, bool lazy, const double* sums) {
+  const bool many_walls = walls_.size() > 64;
+  // Everything in locals, as in pair_forces; the rare wall contacts live in wall_forces so
+  // that this loop keeps its registers.
+  const Vec3 g = settings_.gravity;
+  const double step = dt_, half_kick = kick;
+  const bool drift_too = drift;
+  // Between the steps of one step(n) call nothing reads the SoA state or the total
+  // forces unless a hook that reads them is set: skip those stores (120 bytes per particle-step of
+  // memory traffic); sync_soa() restores them before a rebuild, and the last step stores all.
+  const bool store = !lazy;
+  const std::uint32_t* poff = nl_.partner_offsets.data();
+  const PairReaction* reaction = nl_.reaction.data();
+  const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
+  const std::uint64_t* wall_reach = wall_reach_.data();
+  std::uint32_t* wall_count = wall_count_.data();
+  double *x = p_.x.data(), *y = p_.y.data(), *z = p_.z.data();
+  double *vx = p_.vx.data(), *vy = p_.vy.data(), *vz = p_.vz.data();
+  double *wx = p_.wx.data(), *wy = p_.wy.data(), *wz = p_.wz.data();
+  double *fx = p_.fx.data(), *fy = p_.fy.data(), *fz = p_.fz.data();
+  double *tx = p_.tx.data(), *ty = p_.ty.data(), *tz = p_.tz.data();
+  KernelPos* kpos = kpos_.data();
+  KernelDyn* kdyn = kdyn_.data();
+  Scratch& sc = *scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+  double moved2 = 0.0;
+  if constexpr (kDeferred) wall_chunk_out_[chunk].clear();  // walls come here only
+  // The pair sums of the particles left to the gather, packed at the chunk's start in
+  // particle order.
+  PairReaction* deferred_sum = deferred_sums_.data() + chunk * detail::kChunk;
+  constexpr std::size_t kB = NeighborList::kReactionBlock;
+  for (std::size_t i = begin; i < end; ++i) {
+    const bool deferred = poff[i] != poff[i + 1] || wall_reach[i] != 0 || many_walls;
+    Vec3 f, t;
+    if constexpr (kDeferred) {
+      if (!deferred) continue;
+      const PairReaction& d = *deferred_sum++;
+      f = Vec3{d.f[0], d.f[1], d.f[2]}, t = Vec3{d.t[0], d.t[1], d.t[2]};
+    } else {
+      const std::size_t o = i - begin;  // `sums` starts at the chunk
+      f = Vec3{sums[o], sums[kB + o], sums[2 * kB + o]};
+      t = Vec3{sums[3 * kB + o], sums[4 * kB + o], sums[5 * kB + o]};
+      if (deferred) {
+        *deferred_sum++ = PairReaction{{f.x, f.y, f.z}, {t.x, t.y, t.z}};
+        continue;
+      }
+    }
+    for (std::uint32_t k = poff[i]; k < poff[i + 1]; ++k) {
+      f += Vec3{reaction[k].f[0], reaction[k].f[1], reaction[k].f[2]};
+      t += Vec3{reaction[k].t[0], reaction[k].t[1], reaction[k].t[2]};
+    }
+    if (wall_reach[i] != 0 || many_walls) {
+      wall_forces<kRolling>(chunk, i, dt, sc, f, t);
+    } else {
+      wall_count[i] = 0;
+    }
+    // The state comes from the packed copies (the same values as the SoA arrays, two
+    // cache-line streams instead of twelve: at 1e5+ particles the prefetcher cannot
+    // follow that many), is updated in registers and stored once.
+    const KernelPos pk = kpos[i];
+    const KernelDyn dk = kdyn[i];
+    const double ri = pk.r, mi = dk.m, ii = dk.inertia;
+    f += g * mi;
+    if (store) {
+      fx[i] = f.x, fy[i] = f.y, fz[i] = f.z;
+      tx[i] = t.x, ty[i] = t.y, tz[i] = t.z;
+    }
+    const double a = half_kick / mi, b = half_kick / ii;
+    const Vec3 xi{pk.x, pk.y, pk.z};
+    Vec3 v{dk.vx, dk.vy, dk.vz}, w{dk.wx, dk.wy, dk.wz};
+    if (half_kick > 0.0) {
+      v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
+      w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
+    }
+    if (!(finite(xi) && finite(v) && finite(w))) non_finite_fault(chunk, i, v, w);
+    if (drift_too) {
+      v = Vec3{v.x + a * f.x, v.y + a * f.y, v.z + a * f.z};
+      w = Vec3{w.x + b * t.x, w.y + b * t.y, w.z + b * t.z};
+      const Vec3 xn{xi.x + step * v.x, xi.y + step * v.y, xi.z + step * v.z};
+      if (store) x[i] = xn.x, y[i] = xn.y, z[i] = xn.z;
+      kpos[i] = {xn.x, xn.y, xn.z, ri};
+      kdyn[i] = {v.x, v.y, v.z, mi, w.x, w.y, w.z, ii};
+      const double dx = xn.x - x0[i], dy = xn.y - y0[i], dz = xn.z - z0[i];
+      moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
+    }
+    if (store) {
+      if (!drift_too) x[i] = xi.x, y[i] = xi.y, z[i] = xi.z;  // stale after lazy steps
+      vx[i] = v.x, vy[i] = v.y, vz[i] = v.z;
+      wx[i] = w.x, wy[i] = w.y, wz[i] = w.z;
+    }
+  }
+  chunk_moved2_[chunk] = std::max(chunk_moved2_[chunk], moved2);
 }
 
 void Simulation::non_finite_fault(std::size_t chunk, std::size_t i, const Vec3& v, const Vec3& w) {
@@ -771,8 +827,8 @@ double Simulation::potential_energy() const {
 std::size_t Simulation::memory_bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t b = p_.bytes() + nl_.bytes() + cap(kpos_) + cap(kdyn_) + cap(index_of_id_) +
-                  cap(order_) + cap(wall_offsets_) + cap(wall_entries_) + cap(wall_count_) +
-                  cap(wall_reach_);
+                  cap(order_) + cap(deferred_sums_) + cap(wall_offsets_) + cap(wall_entries_) +
+                  cap(wall_count_) + cap(wall_reach_);
   for (const auto& c : wall_chunk_out_)
     b += cap(c);
   return b;

@@ -284,6 +284,10 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
     }
   }
   nl_.set_reference_positions(std::move(x0), std::move(y0), std::move(z0));
+  // The saved index may follow an older layout (every pair through `reaction`, before the
+  // reaction blocks): derive it from the list. The reactions start at zero, as after a
+  // build; the next pair pass writes every touching pair's before the gather reads it.
+  nl_.build_reaction_index();
   get_raw(f, "sim.wall_offsets", wall_offsets_);
   get_raw(f, "sim.wall_entries", wall_entries_);
   get_raw(f, "sim.wall_count", wall_count_);
