@@ -313,6 +313,28 @@ TEST(MeshFastPath, SmallDrumAndTiltedGridsEqualTheReference) {
       500u);
 }
 
+// Spheres near the drum's surface (drum frame at t = 0) plus 1001 in the open interior.
+std::vector<Sphere> drum_spheres(const TriangleMesh& mesh, unsigned surface_seed,
+                                 std::mt19937& rng) {
+  std::vector<Sphere> spheres = near_surface(mesh, 2500, surface_seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 1001; ++k) {
+    const double rho = 2.9 * std::sqrt(u(rng)), a = 2 * kPi * u(rng);
+    spheres.push_back({{rho * std::cos(a), rho * std::sin(a), 4.0 * u(rng)}, 0.0375});
+  }
+  return spheres;
+}
+
+void to_arrays(const std::vector<Sphere>& spheres, std::vector<double>& x, std::vector<double>& y,
+               std::vector<double>& z, std::vector<double>& r) {
+  for (const Sphere& sp : spheres) {
+    x.push_back(sp.c.x);
+    y.push_back(sp.c.y);
+    z.push_back(sp.c.z);
+    r.push_back(sp.r);
+  }
+}
+
 TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
   // Through MeshDrumWall: blocked rebuild, cache (n not a multiple of the block size),
   // early return on empty caches, rotation back to the world frame. No persistence: every
@@ -322,22 +344,12 @@ TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
   exact.persistence_m = 0.0;
   MeshDrumWall w(mesh, RotatingFrame(OmegaSchedule::constant(1.5)), 0, exact);
   const MeshBvh bvh(mesh);
-  // Spheres near the surface (drum frame at t = 0) plus spheres in the open interior.
-  std::vector<Sphere> spheres = near_surface(mesh, 2500, 21);
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int k = 0; k < 1001; ++k) {
-    const double rho = 2.9 * std::sqrt(u(rng)), a = 2 * kPi * u(rng);
-    spheres.push_back({{rho * std::cos(a), rho * std::sin(a), 4.0 * u(rng)}, 0.0375});
-  }
+  const std::vector<Sphere> spheres = drum_spheres(mesh, 21, rng);
+  std::vector<double> x, y, z, r;
+  to_arrays(spheres, x, y, z, r);
   const std::size_t n = spheres.size();
-  std::vector<double> x(n), y(n), z(n), r(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    x[i] = spheres[i].c.x;
-    y[i] = spheres[i].c.y;
-    z[i] = spheres[i].c.z;
-    r[i] = spheres[i].r;
-  }
   const double skin = 0.02;
   w.set_time(0.0);
   w.rebuild(n, x.data(), y.data(), z.data(), r.data(), skin);
@@ -454,21 +466,12 @@ TEST(MeshFastPath, KeptCachesStayCompleteAcrossRebuilds) {
   options.persistence_m = 0.5 * skin;
   MeshDrumWall w(mesh, RotatingFrame(OmegaSchedule::constant(omega)), 0, options);
   const MeshBvh bvh(mesh);
-  std::vector<Sphere> spheres = near_surface(mesh, 2500, 31);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int k = 0; k < 1001; ++k) {
-    const double rho = 2.9 * std::sqrt(u(rng)), a = 2 * kPi * u(rng);
-    spheres.push_back({{rho * std::cos(a), rho * std::sin(a), 4.0 * u(rng)}, 0.0375});
-  }
+  const std::vector<Sphere> spheres = drum_spheres(mesh, 31, rng);
+  std::vector<double> x, y, z, r;
+  to_arrays(spheres, x, y, z, r);
   const std::size_t n = spheres.size();
-  std::vector<double> x(n), y(n), z(n), r(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    x[i] = spheres[i].c.x;
-    y[i] = spheres[i].c.y;
-    z[i] = spheres[i].c.z;
-    r[i] = spheres[i].r;
-  }
   w.set_time(0.0);
   w.rebuild(n, x.data(), y.data(), z.data(), r.data(), skin);
   EXPECT_EQ(w.kept_caches(), 0u);
