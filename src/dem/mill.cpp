@@ -323,9 +323,7 @@ Mill::Mill(const MillSpec& spec) : spec_(spec) {
     }
   }
   frame_ = RotatingFrame();  // at rest until fill() is done
-  // The mill's own hook reads only the walls and the time; a caller's control hook may
-  // read anything (set_control_hook re-registers it).
-  sim_->set_pre_force_hook([this](Simulation&, double t) { hook(t); }, false);
+  register_hook();
 
   const std::vector<double> d = charge_diameters();
   double solid = 0.0, mass = 0.0;
@@ -374,8 +372,13 @@ void Mill::refuse(const std::string& why) const {
 
 void Mill::set_control_hook(std::function<void(Mill&, double t)> hook) {
   control_ = std::move(hook);
-  sim_->set_pre_force_hook([this](Simulation&, double t) { this->hook(t); },
-                           static_cast<bool>(control_));
+  register_hook();
+}
+
+void Mill::register_hook() {
+  // The mill's own hook reads only the walls and the time; a caller's control hook may read
+  // anything, and then the engine keeps the particle arrays current every step.
+  sim_->set_pre_force_hook([this](Simulation&, double t) { hook(t); }, static_cast<bool>(control_));
 }
 
 void Mill::hook(double engine_time) {

@@ -325,23 +325,23 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   });
 
   // 2. The pairs by owner (in chunk order; each owner's are sorted next, so the order does
-  //    not matter).
-  cand_off_.assign(n + 1, 0);
+  //    not matter). Their counts are the new list's offsets (the old ones are in
+  //    old_offsets_ by now).
+  offsets.assign(n + 1, 0);
   for (std::size_t k = 0; k < nchunks; ++k) {
     for (const FoundPair& f : chunks_[k].found)
-      ++cand_off_[f.owner + 1];
+      ++offsets[f.owner + 1];
   }
   for (std::size_t i = 0; i < n; ++i)
-    cand_off_[i + 1] += cand_off_[i];
-  cand_all_.resize(cand_off_[n]);
-  count_.assign(cand_off_.begin(), cand_off_.end() - 1);  // fill cursors
+    offsets[i + 1] += offsets[i];
+  cand_all_.resize(offsets[n]);
+  count_.assign(offsets.begin(), offsets.end() - 1);  // fill cursors
   for (std::size_t k = 0; k < nchunks; ++k) {
     for (const FoundPair& f : chunks_[k].found)
       cand_all_[count_[f.owner]++] = {f.partner_id, f.partner};
   }
 
   // 3. Each owner's partners sorted by id and merged with its old list for the history.
-  count_.resize(n);
   detail::for_each_chunk_balanced(n, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     ChunkOut& out = chunks_[chunk];
     out.nbr.clear();
@@ -349,8 +349,8 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     out.roll.clear();
     out.touch.clear();
     for (std::size_t i = begin; i < end; ++i) {
-      const auto cand_begin = cand_all_.begin() + static_cast<std::ptrdiff_t>(cand_off_[i]);
-      const auto cand_end = cand_all_.begin() + static_cast<std::ptrdiff_t>(cand_off_[i + 1]);
+      const auto cand_begin = cand_all_.begin() + static_cast<std::ptrdiff_t>(offsets[i]);
+      const auto cand_end = cand_all_.begin() + static_cast<std::ptrdiff_t>(offsets[i + 1]);
       std::sort(cand_begin, cand_end);
       // Merge with the old list of this particle (both sorted by partner id).
       const std::size_t oi = permuted ? order[i] : i;
@@ -371,14 +371,9 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
           out.touch.push_back(0);
         }
       }
-      count_[i] = cand_off_[i + 1] - cand_off_[i];
     }
   });
 
-  offsets.resize(n + 1);
-  offsets[0] = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    offsets[i + 1] = offsets[i] + count_[i];
   const std::size_t slots = offsets[n];
   neighbors.resize(slots);
   shear.resize(slots);
@@ -407,7 +402,6 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     HugeVector<std::uint8_t>().swap(old_touching_);
     std::vector<std::uint64_t>().swap(old_ids_);
     std::vector<ChunkOut>().swap(chunks_);
-    std::vector<std::uint32_t>().swap(cand_off_);
     std::vector<std::pair<std::uint64_t, std::uint32_t>>().swap(cand_all_);
   }
 
@@ -461,7 +455,7 @@ std::size_t NeighborList::bytes() const {
                   cap(x0_) + cap(y0_) + cap(z0_) + cap(cell_of_) + cap(cell_start_) +
                   cap(cell_items_) + cap(cell_data_) + cap(count_) + cap(old_offsets_) +
                   cap(old_neighbors_) + cap(old_shear_) + cap(old_roll_) + cap(old_touching_) +
-                  cap(old_ids_) + cap(cand_off_) + cap(cand_all_);
+                  cap(old_ids_) + cap(cand_all_);
   for (const auto& c : chunks_) {
     b += cap(c.nbr) + cap(c.shear) + cap(c.roll) + cap(c.touch) + cap(c.found);
   }

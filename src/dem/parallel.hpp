@@ -42,6 +42,7 @@ struct ThreadSplit {
   std::vector<double> share;   // one per thread, sums to 1
   std::vector<double> prefix;  // cost prefix over the chunks
   std::vector<double> busy;    // each thread's time in the last call (s)
+  std::vector<double> got;     // the estimated cost each thread got in the last call
 };
 
 /// As for_each_chunk (each thread one contiguous block of chunks, so no two threads write
@@ -76,7 +77,7 @@ void for_each_chunk_weighted(std::size_t n, ThreadSplit& split, Cost&& cost, F&&
   if (split.share.size() != threads)
     split.share.assign(threads, 1.0 / static_cast<double>(threads));
   split.busy.assign(threads, 0.0);
-  std::vector<double> got(threads, 0.0);  // cost each thread got
+  split.got.assign(threads, 0.0);
 #pragma omp parallel num_threads(static_cast <int>(threads))
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
@@ -109,15 +110,16 @@ void for_each_chunk_weighted(std::size_t n, ThreadSplit& split, Cost&& cost, F&&
       run(c);
     if (t < threads) {
       split.busy[t] = omp_get_wtime() - t0;
-      got[t] = prefix[ce] - prefix[cb];
+      split.got[t] = prefix[ce] - prefix[cb];
     }
   }
   // Rates (cost per second), then shares halfway towards equal finishing times. A thread
   // that had nothing to do keeps a small share so that it is measured again.
+  // (`got` becomes the rate in place: no allocation per pass.)
   double total_rate = 0.0;
-  std::vector<double> rate(threads, 0.0);
+  std::vector<double>& rate = split.got;
   for (std::size_t t = 0; t < threads; ++t) {
-    rate[t] = split.busy[t] > 0.0 && got[t] > 0.0 ? got[t] / split.busy[t] : 0.0;
+    rate[t] = split.busy[t] > 0.0 && rate[t] > 0.0 ? rate[t] / split.busy[t] : 0.0;
     total_rate += rate[t];
   }
   if (!(total_rate > 0.0)) return;

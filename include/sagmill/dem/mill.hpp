@@ -265,6 +265,7 @@ class Mill {
   void restore_state(const io::CheckpointFile& file);
 
  private:
+  void register_hook();
   void hook(double engine_time);
   void fill_packing();
   void fill_factory();

@@ -152,8 +152,7 @@ class NeighborList {
     std::vector<Spring> roll;
     std::vector<std::uint8_t> touch;
   };
-  // Found pairs by owner (CSR), partner id and index.
-  std::vector<std::uint32_t> cand_off_;
+  // Found pairs by owner (CSR over the new `offsets`), partner id and index.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> cand_all_;
   std::vector<ChunkOut> chunks_;
   std::vector<std::uint32_t> count_;
