@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <random>
 #include <string>
 
 #include "sagmill/dem/material.hpp"
@@ -40,6 +41,24 @@ inline SimulationSettings no_gravity(const std::string& rolling = "none") {
   s.gravity = {0.0, 0.0, 0.0};
   s.model.rolling = rolling;
   return s;
+}
+
+/// 300 ore spheres (r 22–28 mm) on a 10 × 6 × 5 lattice of 60 mm around the axis of a
+/// 0.5 m cylinder, with random velocities of up to 0.3 m/s plus `vz` along z (seed 5).
+inline void add_ore_lattice(Simulation& sim, double vz = 0.0) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      for (int l = 0; l < 5; ++l) {
+        sim.add_particle({{0.06 * (i - 4.5), -0.36 + 0.06 * j, 0.06 * (l - 2)},
+                          {0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng) + vz},
+                          {},
+                          0.025 + 0.003 * u(rng),
+                          kOre});
+      }
+    }
+  }
 }
 
 /// The complete state of `sim` as checkpoint bytes (Simulation::save_state, serialised).

@@ -32,20 +32,7 @@ std::unique_ptr<Simulation> drum(const std::string& rolling, bool particles) {
   sim->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, -0.15}, Vec3{0, 0, 1}, kLiner));
   sim->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0.15}, Vec3{0, 0, -1}, kLiner));
   if (particles) {
-    std::mt19937_64 rng(5);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-
-    for (int i = 0; i < 10; ++i) {
-      for (int j = 0; j < 6; ++j) {
-        for (int l = 0; l < 5; ++l) {
-          sim->add_particle({{0.06 * (i - 4.5), -0.36 + 0.06 * j, 0.06 * (l - 2)},
-                             {0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)},
-                             {},
-                             0.025 + 0.003 * u(rng),
-                             kOre});
-        }
-      }
-    }
+    add_ore_lattice(*sim);
   }
   return sim;
 }

@@ -313,26 +313,27 @@ TEST(MeshFastPath, SmallDrumAndTiltedGridsEqualTheReference) {
       500u);
 }
 
-// Spheres near the drum's surface (drum frame at t = 0) plus 1001 in the open interior.
-std::vector<Sphere> drum_spheres(const TriangleMesh& mesh, unsigned surface_seed,
-                                 std::mt19937& rng) {
+// Spheres near the drum's surface (drum frame at t = 0) plus 1001 in the open interior, as
+// the coordinate arrays MeshDrumWall::rebuild takes.
+struct DrumSpheres {
+  std::vector<double> x, y, z, r;
+  std::size_t size() const { return x.size(); }
+};
+DrumSpheres drum_spheres(const TriangleMesh& mesh, unsigned surface_seed, std::mt19937& rng) {
   std::vector<Sphere> spheres = near_surface(mesh, 2500, surface_seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int k = 0; k < 1001; ++k) {
     const double rho = 2.9 * std::sqrt(u(rng)), a = 2 * kPi * u(rng);
     spheres.push_back({{rho * std::cos(a), rho * std::sin(a), 4.0 * u(rng)}, 0.0375});
   }
-  return spheres;
-}
-
-void to_arrays(const std::vector<Sphere>& spheres, std::vector<double>& x, std::vector<double>& y,
-               std::vector<double>& z, std::vector<double>& r) {
+  DrumSpheres d;
   for (const Sphere& sp : spheres) {
-    x.push_back(sp.c.x);
-    y.push_back(sp.c.y);
-    z.push_back(sp.c.z);
-    r.push_back(sp.r);
+    d.x.push_back(sp.c.x);
+    d.y.push_back(sp.c.y);
+    d.z.push_back(sp.c.z);
+    d.r.push_back(sp.r);
   }
+  return d;
 }
 
 TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
@@ -346,9 +347,8 @@ TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
   const MeshBvh bvh(mesh);
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const std::vector<Sphere> spheres = drum_spheres(mesh, 21, rng);
-  std::vector<double> x, y, z, r;
-  to_arrays(spheres, x, y, z, r);
+  DrumSpheres spheres = drum_spheres(mesh, 21, rng);
+  std::vector<double>&x = spheres.x, &y = spheres.y, &z = spheres.z, &r = spheres.r;
   const std::size_t n = spheres.size();
   const double skin = 0.02;
   w.set_time(0.0);
@@ -357,7 +357,7 @@ TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
   std::vector<std::uint32_t> cand;
   std::size_t empty = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    bvh.candidates(spheres[i].c, r[i], 2.0 * skin, cand);
+    bvh.candidates({x[i], y[i], z[i]}, r[i], 2.0 * skin, cand);
     ASSERT_EQ(w.cached_candidates(i), cand) << "sphere " << i;
     empty += cand.empty() ? 1 : 0;
   }
@@ -468,9 +468,8 @@ TEST(MeshFastPath, KeptCachesStayCompleteAcrossRebuilds) {
   const MeshBvh bvh(mesh);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const std::vector<Sphere> spheres = drum_spheres(mesh, 31, rng);
-  std::vector<double> x, y, z, r;
-  to_arrays(spheres, x, y, z, r);
+  DrumSpheres spheres = drum_spheres(mesh, 31, rng);
+  std::vector<double>&x = spheres.x, &y = spheres.y, &z = spheres.z, &r = spheres.r;
   const std::size_t n = spheres.size();
   w.set_time(0.0);
   w.rebuild(n, x.data(), y.data(), z.data(), r.data(), skin);

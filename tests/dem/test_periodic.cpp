@@ -310,21 +310,7 @@ TEST(PeriodicZ, ResumedPeriodicRunIsBitIdenticalToAnUninterruptedOne) {
     auto cyl = std::make_unique<CylinderWall>(0.5, kLiner);
     cyl->set_angular_velocity_function([](double t) { return t < 0.02 ? 0.0 : 4.0; });
     sim->add_wall(std::move(cyl));
-    if (particles) {
-      std::mt19937_64 rng(5);
-      std::uniform_real_distribution<double> u(-1.0, 1.0);
-      for (int i = 0; i < 10; ++i) {
-        for (int j = 0; j < 6; ++j) {
-          for (int l = 0; l < 5; ++l) {
-            sim->add_particle({{0.06 * (i - 4.5), -0.36 + 0.06 * j, 0.06 * (l - 2)},
-                               {0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng) + 1.0},
-                               {},
-                               0.025 + 0.003 * u(rng),
-                               kOre});
-          }
-        }
-      }
-    }
+    if (particles) add_ore_lattice(*sim, 1.0);
     return sim;
   };
   const std::uint64_t n1 = 1500, n2 = 1500;
