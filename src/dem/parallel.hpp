@@ -5,7 +5,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "sagmill/dem/simulation.hpp"
@@ -42,19 +45,31 @@ struct ThreadSplit {
   std::vector<double> share;   // one per thread, sums to 1
   std::vector<double> prefix;  // cost prefix over the chunks
   std::vector<double> busy;    // each thread's time in the last call (s)
-  std::vector<double> got;     // the estimated cost each thread got in the last call
+  std::vector<double> got;     // the estimated cost each thread ran in the last call
+  // Each thread's run of groups still to claim, [front, back) packed in one word (front in
+  // the high half) so that its owner (from the front) and a thief (from the back) claim a
+  // group with one compare-and-swap and never both the same one.
+  struct alignas(64) Run {
+    std::atomic<std::uint64_t> span{0};
+  };
+  std::unique_ptr<Run[]> runs;
+  std::size_t run_count = 0;
+  std::size_t stolen = 0;  ///< groups run by a thread other than their run's owner, last call
 };
 
-/// As for_each_chunk (each thread one contiguous block of chunks, so no two threads write
-/// the same cache lines), but the blocks hold shares of cost(chunk) instead of equal
+/// As for_each_chunk (each thread one contiguous run of chunks, so no two threads write
+/// the same cache lines), but the runs hold shares of cost(chunk) instead of equal
 /// numbers of chunks: in a drum the dense charge sits on one side, and equal particle
 /// counts gave one thread 60 % of the pair work. The estimate is not exact (a 10k drum:
 /// one thread busy 0.20 s, the other 0.31 s), so every call also times each thread and
 /// moves the shares halfway towards equal times for the next call: share ∝ the cost a
-/// thread got through per second. Only the split adapts, never a result. A thread's block
-/// starts at a multiple of `align` chunks, so that groups of `align` chunks run in order
-/// on one thread (the pair pass's reaction blocks); the group boundary nearest to the
-/// thread's share is taken.
+/// thread got through per second. A run starts at a multiple of `align` chunks, so that
+/// groups of `align` chunks run in order on one thread (the pair pass's reaction blocks);
+/// the group boundary nearest to the thread's share is taken. Since the shares only follow
+/// the last call, and a group may be a tenth of the pass (10k particles in reaction blocks
+/// of 1024), a thread that finishes its run early takes whole groups from the back of the
+/// run with most left (measured: the 10k bed's pair pass had one thread busy 1.24 s and
+/// the other 1.02 s). Which thread runs a group never changes a result.
 template <class Cost, class F>
 void for_each_chunk_weighted(std::size_t n, ThreadSplit& split, Cost&& cost, F&& f,
                              std::size_t align = 1) {
@@ -78,6 +93,11 @@ void for_each_chunk_weighted(std::size_t n, ThreadSplit& split, Cost&& cost, F&&
     split.share.assign(threads, 1.0 / static_cast<double>(threads));
   split.busy.assign(threads, 0.0);
   split.got.assign(threads, 0.0);
+  if (split.run_count < threads) {
+    split.runs = std::make_unique<ThreadSplit::Run[]>(threads);
+    split.run_count = threads;
+  }
+  split.stolen = 0;
 #pragma omp parallel num_threads(static_cast <int>(threads))
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
@@ -106,12 +126,61 @@ void for_each_chunk_weighted(std::size_t n, ThreadSplit& split, Cost&& cost, F&&
     const std::size_t cb = t == 0 ? 0 : first_at(t);
     const std::size_t ce = t + 1 == nt ? chunks : first_at(t + 1);
     const double t0 = omp_get_wtime();
-    for (std::size_t c = cb; c < ce; ++c)
-      run(c);
+    // Runs in group units (cb and ce are group boundaries, or the end).
+    const std::uint64_t gb = (cb + align - 1) / align, ge = (ce + align - 1) / align;
+    std::atomic<std::uint64_t>& mine = split.runs[t].span;
+    mine.store(gb << 32 | ge, std::memory_order_relaxed);
+#pragma omp barrier
+    double got = 0.0;
+    std::size_t stolen = 0;
+    auto run_group = [&](std::uint64_t g) {
+      const std::size_t c0 = static_cast<std::size_t>(g) * align;
+      const std::size_t c1 = std::min(chunks, c0 + align);
+      for (std::size_t c = c0; c < c1; ++c)
+        run(c);
+      got += prefix[c1] - prefix[c0];
+    };
+    // Own run from the front.
+    for (;;) {
+      std::uint64_t span = mine.load(std::memory_order_relaxed);
+      std::uint64_t g;
+      do {
+        g = span >> 32;
+        if (g >= (span & 0xffffffffu)) break;
+      } while (!mine.compare_exchange_weak(span, (g + 1) << 32 | (span & 0xffffffffu),
+                                           std::memory_order_acq_rel));
+      if (g >= (span & 0xffffffffu)) break;
+      run_group(g);
+    }
+    // Then the back of the run with the most groups left, one group at a time.
+    for (;;) {
+      std::size_t victim = nt;
+      std::uint64_t most = 0;
+      for (std::size_t v = 0; v < nt; ++v) {
+        const std::uint64_t span = split.runs[v].span.load(std::memory_order_relaxed);
+        const std::uint64_t f = span >> 32, b = span & 0xffffffffu;
+        if (b > f && b - f > most) most = b - f, victim = v;
+      }
+      if (victim == nt) break;
+      std::atomic<std::uint64_t>& theirs = split.runs[victim].span;
+      std::uint64_t span = theirs.load(std::memory_order_relaxed);
+      bool claimed = false;
+      while ((span >> 32) < (span & 0xffffffffu)) {
+        if (theirs.compare_exchange_weak(span, span - 1, std::memory_order_acq_rel)) {
+          claimed = true;
+          break;
+        }
+      }
+      if (!claimed) continue;
+      run_group((span & 0xffffffffu) - 1);
+      ++stolen;
+    }
     if (t < threads) {
       split.busy[t] = omp_get_wtime() - t0;
-      split.got[t] = prefix[ce] - prefix[cb];
+      split.got[t] = got;
     }
+#pragma omp atomic
+    split.stolen += stolen;
   }
   // Rates (cost per second), then shares halfway towards equal finishing times. A thread
   // that had nothing to do keeps a small share so that it is measured again.
