@@ -52,7 +52,6 @@ void NeighborList::clear() {
   reaction.clear();
   reaction_index.clear();
   partner_offsets.assign(1, 0);
-  partner_slots.clear();
   x0_.clear();
   y0_.clear();
   z0_.clear();
@@ -341,13 +340,18 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
       cand_all_[count_[f.owner]++] = {f.partner_id, f.partner};
   }
 
-  // 3. Each owner's partners sorted by id and merged with its old list for the history.
-  detail::for_each_chunk_balanced(n, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
-    ChunkOut& out = chunks_[chunk];
-    out.nbr.clear();
-    out.shear.clear();
-    out.roll.clear();
-    out.touch.clear();
+  // 3. Each owner's partners sorted by id and merged with its old list for the history,
+  //    written straight to the owner's slots (the counts above are the final ones).
+  const std::size_t slots = offsets[n];
+  neighbors.resize(slots);
+  shear.resize(slots);
+  roll.resize(with_roll ? slots : 0);
+  touching.resize(slots);
+  detail::for_each_chunk_balanced(n, [&](std::size_t, std::size_t begin, std::size_t end) {
+    std::uint32_t* nbr = neighbors.data();
+    Spring* sh = shear.data();
+    Spring* rl = roll.data();
+    std::uint8_t* touch = touching.data();
     for (std::size_t i = begin; i < end; ++i) {
       const auto cand_begin = cand_all_.begin() + static_cast<std::ptrdiff_t>(offsets[i]);
       const auto cand_end = cand_all_.begin() + static_cast<std::ptrdiff_t>(offsets[i + 1]);
@@ -356,37 +360,23 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
       const std::size_t oi = permuted ? order[i] : i;
       std::uint32_t s = old_offsets_[oi];
       const std::uint32_t se = old_offsets_[oi + 1];
-      for (auto it = cand_begin; it != cand_end; ++it) {
+      std::uint32_t at = offsets[i];
+      for (auto it = cand_begin; it != cand_end; ++it, ++at) {
         const auto [pid, j] = *it;
         while (s < se && old_ids[old_neighbors_[s]] < pid)
           ++s;
-        out.nbr.push_back(j);
+        nbr[at] = j;
         if (s < se && old_ids[old_neighbors_[s]] == pid) {
-          out.shear.push_back(old_shear_[s]);
-          if (with_roll) out.roll.push_back(old_roll ? old_roll_[s] : Spring{});
-          out.touch.push_back(old_touching_[s]);
+          sh[at] = old_shear_[s];
+          if (with_roll) rl[at] = old_roll ? old_roll_[s] : Spring{};
+          touch[at] = old_touching_[s];
         } else {
-          out.shear.push_back(Spring{});
-          if (with_roll) out.roll.push_back(Spring{});
-          out.touch.push_back(0);
+          sh[at] = Spring{};
+          if (with_roll) rl[at] = Spring{};
+          touch[at] = 0;
         }
       }
     }
-  });
-
-  const std::size_t slots = offsets[n];
-  neighbors.resize(slots);
-  shear.resize(slots);
-  roll.resize(with_roll ? slots : 0);
-  touching.resize(slots);
-  for_each_chunk(n, [&](std::size_t chunk, std::size_t begin, std::size_t) {
-    const ChunkOut& out = chunks_[chunk];
-    const std::size_t at = offsets[begin];
-    std::copy(out.nbr.begin(), out.nbr.end(), neighbors.begin() + static_cast<long>(at));
-    std::copy(out.shear.begin(), out.shear.end(), shear.begin() + static_cast<long>(at));
-    if (with_roll)
-      std::copy(out.roll.begin(), out.roll.end(), roll.begin() + static_cast<long>(at));
-    std::copy(out.touch.begin(), out.touch.end(), touching.begin() + static_cast<long>(at));
   });
 
   build_reaction_index();
@@ -412,52 +402,81 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
 
 void NeighborList::build_reaction_index() {
   const std::size_t n = size(), slots = neighbors.size();
-  // Pairs across reaction blocks first (transposed, filled in slot order so that every
-  // particle gathers in a fixed order), then those within a block, whose place is unused.
+  // The pairs across reaction blocks, transposed: partner j receives reaction[k] for k in
+  // [partner_offsets[j], partner_offsets[j + 1]), from its owners' slots in slot order (so
+  // every particle gathers in one order, whatever the thread count). Counts by atomic
+  // increments and a fill by atomic cursors, then each partner's few slots sorted: the
+  // same index as a serial pass in slot order, on every thread.
   partner_offsets.assign(n + 1, 0);
-  std::size_t cross = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
-      const std::uint32_t j = neighbors[s];
-      if (!same_block(i, j)) ++partner_offsets[j + 1], ++cross;
+  reaction_index.resize(slots);
+  const std::uint32_t* off = offsets.data();
+  const std::uint32_t* nbr = neighbors.data();
+  std::uint32_t* count = partner_offsets.data() + 1;
+  for_each_chunk(n, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      for (std::uint32_t s = off[i]; s < off[i + 1]; ++s) {
+        const std::uint32_t j = nbr[s];
+        if (same_block(i, j)) continue;
+#pragma omp atomic
+        ++count[j];
+      }
     }
-  }
+  });
   for (std::size_t j = 0; j < n; ++j)
     partner_offsets[j + 1] += partner_offsets[j];
-  std::vector<std::uint32_t> fill(partner_offsets.begin(), partner_offsets.end() - 1);
-  partner_slots.resize(slots);
-  reaction_index.resize(slots);
-  auto within = static_cast<std::uint32_t>(cross);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
-      const std::uint32_t j = neighbors[s];
-      const std::uint32_t k = same_block(i, j) ? within++ : fill[j]++;
-      partner_slots[k] = s;
-      reaction_index[s] = k;
+  const std::uint32_t cross = partner_offsets[n];
+  cross_slots_.resize(cross);
+  fill_.assign(partner_offsets.begin(), partner_offsets.end() - 1);
+  std::uint32_t* fill = fill_.data();
+  std::uint32_t* cross_slot = cross_slots_.data();
+  for_each_chunk(n, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      for (std::uint32_t s = off[i]; s < off[i + 1]; ++s) {
+        const std::uint32_t j = nbr[s];
+        if (same_block(i, j)) continue;
+        std::uint32_t k;
+#pragma omp atomic capture
+        k = fill[j]++;
+        cross_slot[k] = s;
+      }
     }
-  }
-  // assign() would reallocate to the exact size whenever the list grows by a pair, and the
-  // kernel then clears every fresh page (measured: 3 % of a 300k-particle run); keep some
-  // headroom instead. All entries are zeroed, so the array's bytes depend on the list only.
-  if (reaction.capacity() < slots) {
+  });
+  std::uint32_t* index = reaction_index.data();
+  const std::uint32_t* at = partner_offsets.data();
+  for_each_chunk(n, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t j = begin; j < end; ++j) {
+      std::sort(cross_slot + at[j], cross_slot + at[j + 1]);
+      for (std::uint32_t k = at[j]; k < at[j + 1]; ++k)
+        index[cross_slot[k]] = k;
+    }
+  });
+  // Pairs within a block have no reaction record (their index is never read).
+  // assign() would reallocate to the exact size whenever the list grows, and the kernel
+  // then clears every fresh page (measured: 3 % of a 300k-particle run); keep some headroom
+  // instead. All entries are zeroed, so the array's bytes depend on the list only.
+  if (reaction.capacity() < cross) {
     HugeVector<PairReaction> grown;
-    grown.reserve(slots + slots / 8);
+    grown.reserve(cross + cross / 8);
     reaction.swap(grown);
   }
-  reaction.resize(slots);
-  std::fill(reaction.begin(), reaction.end(), PairReaction{});
+  reaction.resize(cross);
+  PairReaction* react = reaction.data();
+  const auto nc = static_cast<long>(cross);
+#pragma omp parallel for schedule(static) if (nc >= detail::kParallelMin)
+  for (long k = 0; k < nc; ++k)
+    react[k] = PairReaction{};
 }
 
 std::size_t NeighborList::bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t b = cap(offsets) + cap(neighbors) + cap(shear) + cap(roll) + cap(touching) +
-                  cap(reaction) + cap(reaction_index) + cap(partner_offsets) + cap(partner_slots) +
-                  cap(x0_) + cap(y0_) + cap(z0_) + cap(cell_of_) + cap(cell_start_) +
+                  cap(reaction) + cap(reaction_index) + cap(partner_offsets) + cap(cross_slots_) +
+                  cap(fill_) + cap(x0_) + cap(y0_) + cap(z0_) + cap(cell_of_) + cap(cell_start_) +
                   cap(cell_items_) + cap(cell_data_) + cap(count_) + cap(old_offsets_) +
                   cap(old_neighbors_) + cap(old_shear_) + cap(old_roll_) + cap(old_touching_) +
                   cap(old_ids_) + cap(cand_all_);
   for (const auto& c : chunks_) {
-    b += cap(c.nbr) + cap(c.shear) + cap(c.roll) + cap(c.touch) + cap(c.found);
+    b += cap(c.found);
   }
   return b;
 }

@@ -19,7 +19,12 @@ namespace sagmill::dem {
 
 namespace {
 
-constexpr std::uint64_t kStateFormat = 1;
+// 2: the neighbour list without its derived reaction index (rebuilt on restore); format 1
+// files, which also hold it, still restore.
+constexpr std::uint64_t kStateFormat = 2;
+bool supported_format(std::uint64_t format) {
+  return format == 1 || format == 2;
+}
 
 template <class C>
 void put_raw(io::CheckpointFile& f, const std::string& name, const C& values) {
@@ -132,8 +137,6 @@ template <class F>
 void visit_list_arrays(NeighborList& nl, F&& f) {
   f("sim.nl.offsets", nl.offsets), f("sim.nl.neighbors", nl.neighbors);
   f("sim.nl.shear", nl.shear), f("sim.nl.roll", nl.roll), f("sim.nl.touching", nl.touching);
-  f("sim.nl.reaction", nl.reaction), f("sim.nl.reaction_index", nl.reaction_index);
-  f("sim.nl.partner_offsets", nl.partner_offsets), f("sim.nl.partner_slots", nl.partner_slots);
 }
 
 }  // namespace
@@ -217,9 +220,9 @@ void Simulation::save_state(io::CheckpointFile& f) const {
 }
 
 void Simulation::restore_state(const io::CheckpointFile& f) {
-  if (f.get_u64("sim.format") != kStateFormat) {
+  if (!supported_format(f.get_u64("sim.format"))) {
     throw InputError("checkpoint: engine state format " + std::to_string(f.get_u64("sim.format")) +
-                     " is not the supported " + std::to_string(kStateFormat));
+                     " is not one of the supported 1 and " + std::to_string(kStateFormat));
   }
   const std::string want = setup_fingerprint(settings_, materials_.size(), walls_.size());
   std::string have = f.get("sim.setup");
@@ -271,22 +274,20 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
   get_raw(f, "sim.nl.y0", y0);
   get_raw(f, "sim.nl.z0", z0);
   const std::size_t slots = nl_.neighbors.size();
-  const bool consistent =
-      nl_.offsets.size() == n + 1 && nl_.offsets.back() == slots && nl_.shear.size() == slots &&
-      nl_.touching.size() == slots && nl_.reaction.size() == slots &&
-      nl_.reaction_index.size() == slots && nl_.partner_slots.size() == slots &&
-      nl_.partner_offsets.size() == n + 1 && x0.size() == n && y0.size() == n && z0.size() == n &&
-      (nl_.rolling_history ? nl_.roll.size() == slots : nl_.roll.empty());
+  const bool consistent = nl_.offsets.size() == n + 1 && nl_.offsets.back() == slots &&
+                          nl_.shear.size() == slots && nl_.touching.size() == slots &&
+                          x0.size() == n && y0.size() == n && z0.size() == n &&
+                          (nl_.rolling_history ? nl_.roll.size() == slots : nl_.roll.empty());
   if (!consistent) throw InputError("checkpoint: the neighbour list does not match the particles");
   for (std::size_t s = 0; s < slots; ++s) {
-    if (nl_.neighbors[s] >= n || nl_.reaction_index[s] >= slots) {
+    if (nl_.neighbors[s] >= n) {
       throw InputError("checkpoint: neighbour list slot " + std::to_string(s) + " is out of range");
     }
   }
   nl_.set_reference_positions(std::move(x0), std::move(y0), std::move(z0));
-  // The saved index may follow an older layout (every pair through `reaction`, before the
-  // reaction blocks): derive it from the list. The reactions start at zero, as after a
-  // build; the next pair pass writes every touching pair's before the gather reads it.
+  // The reaction index is derived from the list (format 1 files also hold one, in an older
+  // layout; it is not read). The reactions start at zero, as after a build; the next pair
+  // pass writes every touching pair's before the gather reads it.
   nl_.build_reaction_index();
   get_raw(f, "sim.wall_offsets", wall_offsets_);
   get_raw(f, "sim.wall_entries", wall_entries_);
@@ -402,9 +403,9 @@ void Mill::save_state(io::CheckpointFile& f) const {
 
 void Mill::restore_state(const io::CheckpointFile& f) {
   if (filled_) throw InputError("checkpoint: restore into a mill that was already filled");
-  if (f.get_u64("mill.format") != kStateFormat) {
+  if (!supported_format(f.get_u64("mill.format"))) {
     throw InputError("checkpoint: mill state format " + std::to_string(f.get_u64("mill.format")) +
-                     " is not the supported " + std::to_string(kStateFormat));
+                     " is not one of the supported 1 and " + std::to_string(kStateFormat));
   }
   sim_->restore_state(f);
   const bool driven = f.get_u64("mill.driven") != 0;

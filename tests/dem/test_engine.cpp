@@ -158,9 +158,6 @@ TEST(NeighborList, MatchesBruteForce) {
         last = p.id[j];
         listed.insert({p.id[i], p.id[j]});
       }
-      for (auto k = nl.partner_offsets[i]; k < nl.partner_offsets[i + 1]; ++k) {
-        EXPECT_EQ(nl.neighbors[nl.partner_slots[k]], i);
-      }
       for (std::size_t j = 0; j < p.size(); ++j) {
         const double cut = p.radius[i] + p.radius[j] + skin;
         if (p.id[j] > p.id[i] && norm2(p.position(i) - p.position(j)) < cut * cut) {
@@ -170,6 +167,31 @@ TEST(NeighborList, MatchesBruteForce) {
     }
     EXPECT_EQ(listed, expected);
     EXPECT_GT(expected.size(), 1000u);
+    // The transposed index of the pairs across reaction blocks: each such slot has its own
+    // record, inside its partner's range, and a partner's records follow slot order.
+    ASSERT_EQ(nl.partner_offsets.size(), p.size() + 1);
+    const std::size_t cross = nl.partner_offsets.back();
+    ASSERT_EQ(nl.reaction.size(), cross);
+    std::vector<std::int64_t> slot_of(cross, -1);
+    std::size_t across = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
+        const auto j = nl.neighbors[s];
+        if (NeighborList::same_block(i, j)) continue;
+        ++across;
+        const auto k = nl.reaction_index[s];
+        ASSERT_GE(k, nl.partner_offsets[j]);
+        ASSERT_LT(k, nl.partner_offsets[j + 1]);
+        ASSERT_EQ(slot_of[k], -1) << "two slots share record " << k;
+        slot_of[k] = s;
+      }
+    }
+    EXPECT_EQ(across, cross);
+    EXPECT_GT(cross, 10u);  // (three blocks of 1024: the test must see some)
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      for (auto k = nl.partner_offsets[j] + 1; k < nl.partner_offsets[j + 1]; ++k)
+        EXPECT_LT(slot_of[k - 1], slot_of[k]);
+    }
   }
 }
 

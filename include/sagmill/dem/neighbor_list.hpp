@@ -120,16 +120,14 @@ class NeighborList {
   }
   // Reactions of the pairs across blocks, stored in partner order (slot s writes
   // reaction[reaction_index[s]]), so that the gather streams through them instead of
-  // chasing slots whose cache lines the pair pass evicted long ago. Only the first
-  // partner_offsets.back() entries are used; the array keeps one entry per slot because
-  // that is what the checkpoint format checks.
+  // chasing slots whose cache lines the pair pass evicted long ago. One entry per pair
+  // across blocks (~15 % of the slots in a settled bed); reaction_index has one entry per
+  // slot, meaningful for the pairs across blocks only.
   HugeVector<PairReaction> reaction;
-  HugeVector<std::uint32_t> reaction_index;  ///< a slot's place in partner_slots
-  // Transposed CSR of the pairs across blocks: the slots where particle j is the partner,
-  // in slot order; reaction[k] for k in [partner_offsets[j], partner_offsets[j+1]) is what
-  // particle j receives. partner_slots continues with the slots within a block (slot order).
+  HugeVector<std::uint32_t> reaction_index;
+  // Transposed CSR of the pairs across blocks: reaction[k] for k in
+  // [partner_offsets[j], partner_offsets[j+1]) is what particle j receives.
   std::vector<std::uint32_t> partner_offsets;
-  HugeVector<std::uint32_t> partner_slots;
 
  private:
   std::vector<double> x0_, y0_, z0_;  // positions at the last build
@@ -147,10 +145,6 @@ class NeighborList {
   };
   struct ChunkOut {
     std::vector<FoundPair> found;  // pairs found by the chunk's particles, any owner
-    std::vector<std::uint32_t> nbr;
-    std::vector<Spring> shear;
-    std::vector<Spring> roll;
-    std::vector<std::uint8_t> touch;
   };
   // Found pairs by owner (CSR over the new `offsets`), partner id and index.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> cand_all_;
@@ -161,6 +155,9 @@ class NeighborList {
   HugeVector<Spring> old_shear_, old_roll_;
   HugeVector<std::uint8_t> old_touching_;
   std::vector<std::uint64_t> old_ids_;
+  // build_reaction_index scratch: the slots of the pairs across blocks in partner order,
+  // and the fill cursors.
+  std::vector<std::uint32_t> cross_slots_, fill_;
 };
 
 }  // namespace sagmill::dem
