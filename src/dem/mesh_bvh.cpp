@@ -321,10 +321,12 @@ void MeshBvh::candidates(const Vec3& centre, double radius, double skin,
 
 void MeshBvh::filter_candidates(const Vec3& centre, double radius, double skin,
                                 const std::uint32_t* from, std::size_t n_from,
-                                std::vector<std::uint32_t>& out, double* nearest) const {
+                                std::vector<std::uint32_t>& out, double* nearest,
+                                std::vector<double>* distances) const {
   // The predicate of candidates(): exact box overlap with the query cube, then the exact
   // point–triangle distance, with the same arithmetic.
   out.clear();
+  if (distances != nullptr) distances->clear();
   const double reach = radius + skin;
   Aabb box;
   box.min = centre - Vec3{reach, reach, reach};
@@ -342,6 +344,7 @@ void MeshBvh::filter_candidates(const Vec3& centre, double radius, double skin,
     if (d2 > reach2) continue;
     nearest2 = std::min(nearest2, d2);
     out.push_back(t);
+    if (distances != nullptr) distances->push_back(std::sqrt(d2));
   }
   if (nearest != nullptr) *nearest = std::sqrt(nearest2);
 }

@@ -410,6 +410,12 @@ void sphere_mesh_contacts(const MeshFeatures& features, const std::uint32_t* can
   }
   if (found_ptr == nullptr || found_ptr->empty()) return;
   std::vector<Candidate>& found = *found_ptr;
+  // The rules below see the candidates in triangle id order, whatever order the caller's
+  // list had (the drum wall's caches are nearest first): the same contacts in the same order.
+  if (found.size() > 1) {
+    std::sort(found.begin(), found.end(),
+              [](const Candidate& a, const Candidate& b) { return a.triangle < b.triangle; });
+  }
 
   if (found.size() == 1) {
     // Rules c and d with a single contact: nothing to drop (a crease's or corner's

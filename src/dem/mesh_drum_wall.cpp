@@ -8,6 +8,33 @@
 
 namespace sagmill::dem {
 
+namespace {
+
+// d rounded down to a float, so that a distance test against it never skips a triangle
+// that the exact distance would keep.
+float float_below(double d) {
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) > d) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+
+}  // namespace
+
+void MeshDrumWall::append_by_distance(const std::vector<std::uint32_t>& ids,
+                                      const std::vector<double>& dist,
+                                      std::vector<std::uint32_t>& out_ids,
+                                      std::vector<float>& out_dist) {
+  thread_local std::vector<std::pair<double, std::uint32_t>> keyed;
+  keyed.clear();
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    keyed.emplace_back(dist[k], ids[k]);
+  std::sort(keyed.begin(), keyed.end());
+  for (const auto& [d, id] : keyed) {
+    out_ids.push_back(id);
+    out_dist.push_back(float_below(d));
+  }
+}
+
 MeshDrumWall::MeshDrumWall(TriangleMesh mesh, RotatingFrame motion, int material,
                            MeshDrumWallOptions options)
     : mesh_(std::make_unique<TriangleMesh>(std::move(mesh))),
@@ -37,6 +64,7 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   const double extra = options_.persistence_m >= 0.0 ? options_.persistence_m : 0.125 * skin_;
   old_offset_.swap(offset_);
   old_ids_.swap(ids_);
+  old_dist_.swap(dist_);
   const std::size_t old_n = old_offset_.empty() ? 0 : old_offset_.size() - 1;
   centre0_.resize(n);
   reach_.resize(n);
@@ -50,14 +78,18 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   constexpr std::size_t kBlock = 256;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   if (block_ids_.size() < blocks) block_ids_.resize(blocks);
+  if (block_dist_.size() < blocks) block_dist_.resize(blocks);
   double max_rho = 0.0;
   std::size_t kept = 0;
   const auto count = static_cast<std::ptrdiff_t>(blocks);
 #pragma omp parallel for schedule(dynamic, 1) reduction(max : max_rho) reduction(+ : kept)
   for (std::ptrdiff_t b = 0; b < count; ++b) {
     thread_local std::vector<std::uint32_t> found;
+    thread_local std::vector<double> found_dist;
     std::vector<std::uint32_t>& ids = block_ids_[static_cast<std::size_t>(b)];
+    std::vector<float>& dist = block_dist_[static_cast<std::size_t>(b)];
     ids.clear();
+    dist.clear();
     const std::size_t begin = static_cast<std::size_t>(b) * kBlock;
     const std::size_t end = std::min(n, begin + kBlock);
     for (std::size_t i = begin; i < end; ++i) {
@@ -68,6 +100,8 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
         // Still valid through the next interval: keep it.
         ids.insert(ids.end(), old_ids_.begin() + static_cast<std::ptrdiff_t>(old_offset_[i]),
                    old_ids_.begin() + static_cast<std::ptrdiff_t>(old_offset_[i + 1]));
+        dist.insert(dist.end(), old_dist_.begin() + static_cast<std::ptrdiff_t>(old_offset_[i]),
+                    old_dist_.begin() + static_cast<std::ptrdiff_t>(old_offset_[i + 1]));
         offset_[i + 1] = ids.size() - first;
         ++kept;
         continue;
@@ -84,12 +118,12 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
         wb.radius = radius[i] + wide_skin;
       }
       bvh_->filter_candidates(c, radius[i], bound + extra, wb.ids.data(), wb.ids.size(), found,
-                              &nearest_[i]);
+                              &nearest_[i], &found_dist);
       // No triangle within `need`: every triangle is at least the distance field's bound
       // away, so the empty cache holds up to there.
       reach_[i] = found.empty() ? std::max(need, bvh_->distance_lower_bound(c)) : need;
       offset_[i + 1] = found.size();
-      ids.insert(ids.end(), found.begin(), found.end());
+      append_by_distance(found, found_dist, ids, dist);
     }
   }
   max_rho_ = max_rho;
@@ -97,20 +131,26 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   for (std::size_t i = 0; i < n; ++i)
     offset_[i + 1] += offset_[i];
   ids_.resize(offset_.back());
+  dist_.resize(offset_.back());
   for (std::size_t b = 0; b < blocks; ++b) {
     std::copy(block_ids_[b].begin(), block_ids_[b].end(),
               ids_.begin() + static_cast<std::ptrdiff_t>(offset_[b * kBlock]));
+    std::copy(block_dist_[b].begin(), block_dist_[b].end(),
+              dist_.begin() + static_cast<std::ptrdiff_t>(offset_[b * kBlock]));
   }
   stale_.store(0, std::memory_order_relaxed);
 }
 
 void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
   const std::size_t n = order.size();
-  if (offset_.size() != n + 1 || centre0_.size() != n || nearest_.size() != n)
+  if (offset_.size() != n + 1 || centre0_.size() != n || nearest_.size() != n ||
+      dist_.size() != ids_.size())
     return;  // no cache of these spheres
   std::vector<std::size_t> offset(n + 1, 0);
   std::vector<std::uint32_t> ids;
+  std::vector<float> dist;
   ids.reserve(ids_.size());
+  dist.reserve(dist_.size());
   std::vector<Vec3> centre0(n);
   std::vector<double> reach(n);
   std::vector<double> nearest(n);
@@ -119,6 +159,8 @@ void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
     const std::size_t o = order[k];
     ids.insert(ids.end(), ids_.begin() + static_cast<std::ptrdiff_t>(offset_[o]),
                ids_.begin() + static_cast<std::ptrdiff_t>(offset_[o + 1]));
+    dist.insert(dist.end(), dist_.begin() + static_cast<std::ptrdiff_t>(offset_[o]),
+                dist_.begin() + static_cast<std::ptrdiff_t>(offset_[o + 1]));
     offset[k + 1] = ids.size();
     centre0[k] = centre0_[o];
     reach[k] = reach_[o];
@@ -127,6 +169,7 @@ void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
   }
   offset_.swap(offset);
   ids_.swap(ids);
+  dist_.swap(dist);
   centre0_.swap(centre0);
   reach_.swap(reach);
   nearest_.swap(nearest);
@@ -141,10 +184,23 @@ void MeshDrumWall::find_contacts(std::size_t i, const Vec3& centre, double radiu
   if (i < centre0_.size() && radius + moved <= reach_[i]) {
     const std::size_t begin = offset_[i], end = offset_[i + 1];
     if (begin == end) return;  // nothing within reach: most of the charge, most steps
-    // Every cached triangle is at least nearest − moved away (triangle inequality; tol
-    // covers the rounding): a sphere one layer in from the liner touches none of them.
-    if (nearest_[i] - moved >= radius + features_->length_tolerance()) return;
-    sphere_mesh_contacts(*features_, ids_.data() + begin, end - begin, c, radius, out);
+    // A cached triangle d from centre0 is at least d − moved from the sphere's centre
+    // (triangle inequality; tol covers the rounding), and one r + tol or more away cannot
+    // touch it (nor yield a contact of its patch, edge or vertex: see sphere_mesh_contacts).
+    // A sphere one layer in from the liner touches none of them.
+    const double tol = features_->length_tolerance();
+    if (nearest_[i] - moved >= radius + tol) return;
+    // The cache is nearest first: the triangles in reach are a prefix. "In reach" allows
+    // for the rules' lateral slack (a flat patch's triangles may deviate from its plane by
+    // patch_deviation; see sphere_mesh_contacts), so no triangle beyond could add a
+    // contact, and sphere_mesh_contacts takes its candidates in any order: the contacts and
+    // their order are the same as from the whole cache.
+    const double out_of_reach =
+        radius + moved + 3.0 * tol + 2.0 * (radius + 2.0 * tol) * features_->patch_deviation();
+    std::size_t in_reach = begin + 1;
+    while (in_reach < end && static_cast<double>(dist_[in_reach]) < out_of_reach)
+      ++in_reach;
+    sphere_mesh_contacts(*features_, ids_.data() + begin, in_reach - begin, c, radius, out);
   } else {
     thread_local std::vector<std::uint32_t> direct;
     bvh_->candidates(c, radius, 0.0, direct);
@@ -175,8 +231,10 @@ void MeshDrumWall::mark_reachable(std::size_t n, const double*, const double*, c
 
 std::vector<std::uint32_t> MeshDrumWall::cached_candidates(std::size_t i) const {
   if (i + 1 >= offset_.size()) return {};
-  return {ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]),
-          ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i + 1])};
+  std::vector<std::uint32_t> ids(ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]),
+                                 ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i + 1]));
+  std::sort(ids.begin(), ids.end());
+  return ids;
 }
 
 bool MeshDrumWall::needs_rebuild() const {

@@ -367,14 +367,30 @@ void MeshDrumWall::restore_state(const std::string& bytes) {
   for (const auto id : ids_) {
     if (id >= ntri) throw InputError("checkpoint: the drum's contact cache names no triangle");
   }
-  // The nearest cached triangle of every sphere, as rebuild() found it (same arithmetic).
+  // The distances from centre0 to the cached triangles, as rebuild() found them (same
+  // arithmetic), and so the nearest-first order (a file of an earlier build may list a
+  // cache in id order).
   nearest_.assign(centre0_.size(), std::numeric_limits<double>::infinity());
-  std::vector<std::uint32_t> again;
+  dist_.assign(ids_.size(), 0.0f);
+  std::vector<std::uint32_t> again, ids;
+  std::vector<double> distances;
+  std::vector<float> dist;
   for (std::size_t i = 0; i < centre0_.size(); ++i) {
     if (offset_[i + 1] == offset_[i]) continue;
-    bvh_->filter_candidates(centre0_[i], 0.0, std::numeric_limits<double>::max(),
-                            ids_.data() + offset_[i], offset_[i + 1] - offset_[i], again,
-                            &nearest_[i]);
+    // filter_candidates wants ascending ids.
+    again.assign(ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]),
+                 ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i + 1]));
+    std::sort(again.begin(), again.end());
+    bvh_->filter_candidates(centre0_[i], 0.0, std::numeric_limits<double>::max(), again.data(),
+                            again.size(), ids, &nearest_[i], &distances);
+    if (ids.size() != again.size()) {
+      throw InputError("checkpoint: the drum's contact cache is inconsistent");
+    }
+    dist.clear();
+    again.clear();
+    append_by_distance(ids, distances, again, dist);
+    std::copy(again.begin(), again.end(), ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
+    std::copy(dist.begin(), dist.end(), dist_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
   }
 }
 

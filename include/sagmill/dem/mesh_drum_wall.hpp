@@ -76,7 +76,7 @@ class MeshDrumWall : public Wall {
   RotatingFrame& motion() { return motion_; }
   const RotatingFrame& motion() const { return motion_; }
 
-  /// Cached candidate ids of sphere i (drum frame) since the last rebuild.
+  /// Cached candidate ids of sphere i (drum frame) since the last rebuild, ascending.
   std::vector<std::uint32_t> cached_candidates(std::size_t i) const;
   /// find_contacts calls since the last rebuild that could not use the cache.
   std::size_t stale_queries() const { return stale_.load(std::memory_order_relaxed); }
@@ -102,15 +102,24 @@ class MeshDrumWall : public Wall {
   int material_;
   MeshDrumWallOptions options_;
 
-  // Cache (CSR), built by rebuild().
+  // Cache (CSR), built by rebuild(). A sphere's ids are in the order of their distance
+  // from its centre0_ (dist_, rounded down to float), nearest first, so that find_contacts
+  // stops at the first triangle out of reach instead of testing the whole cache.
   std::vector<std::size_t> offset_;
   std::vector<std::uint32_t> ids_;
+  std::vector<float> dist_;
   std::vector<Vec3> centre0_;
   std::vector<double> reach_;            // see the header comment
   std::vector<double> nearest_;          // distance from centre0_ to the closest cached triangle
   std::vector<std::size_t> old_offset_;  // the previous cache, during rebuild()
   std::vector<std::uint32_t> old_ids_;
+  std::vector<float> old_dist_;
   std::vector<std::vector<std::uint32_t>> block_ids_;  // rebuild scratch, one per block
+  std::vector<std::vector<float>> block_dist_;
+  // Orders a sphere's fresh cache by distance (ties by id) and appends it.
+  static void append_by_distance(const std::vector<std::uint32_t>& ids,
+                                 const std::vector<double>& dist,
+                                 std::vector<std::uint32_t>& out_ids, std::vector<float>& out_dist);
   // Rebuild accelerator, one per sphere index: `ids` are all triangles within `radius` of
   // `centre` (drum frame), from a query half a skin wider than the cache. While a sphere's
   // new cache ball lies inside it, rebuild() filters these ids instead of walking the BVH.
