@@ -61,7 +61,7 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   theta_at_rebuild_ = motion_.angle();
   // Drum-frame motion of a centre until the next rebuild, and the slack of a new cache.
   const double bound = skin_ + allowance_;
-  const double extra = options_.persistence_m >= 0.0 ? options_.persistence_m : 0.125 * skin_;
+  const double extra = options_.persistence_m >= 0.0 ? options_.persistence_m : 0.25 * skin_;
   old_offset_.swap(offset_);
   old_ids_.swap(ids_);
   old_dist_.swap(dist_);
@@ -72,7 +72,7 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   offset_.assign(n + 1, 0);
   wide_.resize(n);
   const double tol = features_->length_tolerance();
-  const double wide_skin = bound + extra + 0.5 * skin_;
+  const double wide_skin = bound + extra + skin_;
   // Candidates per block of spheres into the block's own (reused) buffer, then one prefix
   // sum and copy: no allocation per sphere.
   constexpr std::size_t kBlock = 256;

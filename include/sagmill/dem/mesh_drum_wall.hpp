@@ -42,9 +42,11 @@ struct MeshDrumWallOptions {
   /// negative: use the skin passed to rebuild().
   double rotation_allowance_m = -1.0;
   /// How far a sphere may move in the drum frame before its cache is queried anew (m),
-  /// beyond the motion of one rebuild interval; negative: an eighth of the skin. Larger
-  /// caches last longer but hold more triangles to test every step (default drum, callgrind:
-  /// 0, ⅛, ¼, 1 skin → 1299, 1248, 1252, 1330 instructions per particle-step).
+  /// beyond the motion of one rebuild interval; negative: a quarter of the skin. Larger
+  /// caches last longer but hold more triangles (default drum, callgrind, instructions per
+  /// particle-step: with whole-cache tests 0, ⅛, ¼, 1 skin → 1299, 1248, 1252, 1330; with the
+  /// nearest-first caches and a wide ball one skin wider, ⅛, ¼, ½ → 1264, 1260, 1271 for the
+  /// whole run of 200 steps including the restore).
   double persistence_m = -1.0;
   /// Coplanarity tolerance for merging triangles into flat patches (rad).
   double coplanar_tolerance_rad = 1e-6;
@@ -121,7 +123,7 @@ class MeshDrumWall : public Wall {
                                  const std::vector<double>& dist,
                                  std::vector<std::uint32_t>& out_ids, std::vector<float>& out_dist);
   // Rebuild accelerator, one per sphere index: `ids` are all triangles within `radius` of
-  // `centre` (drum frame), from a query half a skin wider than the cache. While a sphere's
+  // `centre` (drum frame), from a query one skin wider than the cache. While a sphere's
   // new cache ball lies inside it, rebuild() filters these ids instead of walking the BVH.
   // A purely geometric fact about this wall's own mesh, so nothing a checkpoint restores
   // into the cache (nor a reordering of the spheres) can make it wrong.
