@@ -77,8 +77,7 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   // sum and copy: no allocation per sphere.
   constexpr std::size_t kBlock = 256;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  if (block_ids_.size() < blocks) block_ids_.resize(blocks);
-  if (block_dist_.size() < blocks) block_dist_.resize(blocks);
+  if (block_.size() < blocks) block_.resize(blocks);
   double max_rho = 0.0;
   std::size_t kept = 0;
   const auto count = static_cast<std::ptrdiff_t>(blocks);
@@ -86,8 +85,8 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   for (std::ptrdiff_t b = 0; b < count; ++b) {
     thread_local std::vector<std::uint32_t> found;
     thread_local std::vector<double> found_dist;
-    std::vector<std::uint32_t>& ids = block_ids_[static_cast<std::size_t>(b)];
-    std::vector<float>& dist = block_dist_[static_cast<std::size_t>(b)];
+    std::vector<std::uint32_t>& ids = block_[static_cast<std::size_t>(b)].ids;
+    std::vector<float>& dist = block_[static_cast<std::size_t>(b)].dist;
     ids.clear();
     dist.clear();
     const std::size_t begin = static_cast<std::size_t>(b) * kBlock;
@@ -133,9 +132,9 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   ids_.resize(offset_.back());
   dist_.resize(offset_.back());
   for (std::size_t b = 0; b < blocks; ++b) {
-    std::copy(block_ids_[b].begin(), block_ids_[b].end(),
+    std::copy(block_[b].ids.begin(), block_[b].ids.end(),
               ids_.begin() + static_cast<std::ptrdiff_t>(offset_[b * kBlock]));
-    std::copy(block_dist_[b].begin(), block_dist_[b].end(),
+    std::copy(block_[b].dist.begin(), block_[b].dist.end(),
               dist_.begin() + static_cast<std::ptrdiff_t>(offset_[b * kBlock]));
   }
   stale_.store(0, std::memory_order_relaxed);

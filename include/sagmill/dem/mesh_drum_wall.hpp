@@ -116,8 +116,13 @@ class MeshDrumWall : public Wall {
   std::vector<std::size_t> old_offset_;  // the previous cache, during rebuild()
   std::vector<std::uint32_t> old_ids_;
   std::vector<float> old_dist_;
-  std::vector<std::vector<std::uint32_t>> block_ids_;  // rebuild scratch, one per block
-  std::vector<std::vector<float>> block_dist_;
+  // Rebuild scratch, one per block of spheres, each on its own cache line: threads fill
+  // neighbouring blocks at once, and every append writes the vectors' end pointers.
+  struct alignas(64) BlockCache {
+    std::vector<std::uint32_t> ids;
+    std::vector<float> dist;
+  };
+  std::vector<BlockCache> block_;
   // Orders a sphere's fresh cache by distance (ties by id) and appends it.
   static void append_by_distance(const std::vector<std::uint32_t>& ids,
                                  const std::vector<double>& dist,

@@ -143,7 +143,10 @@ class NeighborList {
     std::uint64_t partner_id;
     std::uint32_t owner, partner;  // indices
   };
-  struct ChunkOut {
+  // One per chunk, each on its own cache line: the search hands chunks to threads one at a
+  // time, and every push writes the vector's end pointer (two threads pushing into
+  // neighbouring chunks shared that line on every pair).
+  struct alignas(64) ChunkOut {
     std::vector<FoundPair> found;  // pairs found by the chunk's particles, any owner
   };
   // Found pairs by owner (CSR over the new `offsets`), partner id and index.
