@@ -293,8 +293,11 @@ namespace {
 /// Rule a and the per-feature candidate of one triangle that passed the plane test, merged
 /// into `found` by rule b. Returns nothing: a triangle without a contact leaves `found` as it
 /// was.
+/// `inside`: the centre's foot lies more than tol inside every edge line of the triangle, so
+/// the closest point is in the face (a margin far above the rounding of either test) and its
+/// position is not needed: a face contact is its patch's analytic plane contact.
 void add_candidate(const MeshFeatures& features, std::uint32_t t, const Vec3& centre, double radius,
-                   double tol, std::vector<Candidate>& found) {
+                   double tol, bool inside, std::vector<Candidate>& found) {
   const TriangleMesh& mesh = features.mesh();
   const auto& tri = mesh.triangle(t);
   const Vec3& a = mesh.vertex(tri[0]);
@@ -302,7 +305,8 @@ void add_candidate(const MeshFeatures& features, std::uint32_t t, const Vec3& ce
   const Vec3& c = mesh.vertex(tri[2]);
   const Vec3& nt = mesh.normal(t);
 
-  const ClosestPoint cp = closest_point_on_triangle(centre, a, b, c);
+  const ClosestPoint cp = inside ? ClosestPoint{centre, TriangleRegion::face}
+                                 : closest_point_on_triangle(centre, a, b, c);
   std::uint64_t feature = 0;
   switch (cp.region) {
     case TriangleRegion::face:
@@ -406,7 +410,7 @@ void sphere_mesh_contacts(const MeshFeatures& features, const std::uint32_t* can
       found_ptr = &found_tls;
       found_ptr->clear();
     }
-    add_candidate(features, t, centre, radius, tol, *found_ptr);
+    add_candidate(features, t, centre, radius, tol, std::min({e0, e1, e2}) > tol, *found_ptr);
   }
   if (found_ptr == nullptr || found_ptr->empty()) return;
   std::vector<Candidate>& found = *found_ptr;
