@@ -4,6 +4,7 @@
 // error messages.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -222,35 +223,49 @@ TEST(SagDem, ResumeFromACheckpointIsBitIdenticalToAnUninterruptedRun) {
       small_config("[output]\nvtk_interval_s = 0.5\npng = false\ncheckpoint_interval_s = 0.7\n"));
   const std::string speed = " --speed " + std::to_string(0.75 * kCritical);
   // A: never stopped (writes checkpoints at 0.7, 1.4, ... s; the last one stays).
+  const auto a_start = std::chrono::steady_clock::now();
   auto a = run_command(dem("run " + cfg.string() + speed + " --out " + (dir / "a").string() +
                            " --quiet --threads 2"));
+  const double a_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - a_start).count();
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_TRUE(fs::exists(dir / "a" / "checkpoint.sgck"));
   // B: continued from A's last periodic checkpoint, with another thread count.
   auto b = run_command(dem("resume " + (dir / "a" / "checkpoint.sgck").string() + " --out " +
                            (dir / "b").string() + " --quiet --threads 1"));
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  // C: interrupted by SIGINT after a moment (wherever that falls), then resumed.
-  auto c = run_command(
-      "timeout --preserve-status -s INT 2 " +
-      dem("run " + cfg.string() + speed + " --out " + (dir / "c").string() + " --quiet"));
-  if (c.exit_code == 0) GTEST_SKIP() << "the run finished before the signal arrived";
-  ASSERT_EQ(c.exit_code, 1) << c.err;
-  EXPECT_NE(c.err.find("interrupted by signal"), std::string::npos) << c.err;
-  ASSERT_TRUE(fs::exists(dir / "c" / "checkpoint.sgck")) << c.err;
-  auto c2 = run_command(dem("resume " + (dir / "c" / "checkpoint.sgck").string() + " --quiet"));
-  ASSERT_EQ(c2.exit_code, 0) << c2.err;
-
-  const Outputs oa = outputs(dir / "a"), ob = outputs(dir / "b"), oc = outputs(dir / "c");
+  const Outputs oa = outputs(dir / "a"), ob = outputs(dir / "b");
   EXPECT_FALSE(oa.csv.empty());
   EXPECT_TRUE(oa.csv == ob.csv) << "time series differ after resume";
   EXPECT_TRUE(oa.vtk_last == ob.vtk_last) << "final particle states differ after resume";
   EXPECT_EQ(oa.probes, ob.probes);
+  const auto jb = nlohmann::json::parse(read(dir / "b" / "summary.json"));
+  EXPECT_EQ(jb["timings"]["sessions"].get<int>(), 2);
+
+  // C: interrupted by SIGINT part way (wherever that falls), then resumed. The signal comes
+  // at a fraction of A's own run time, so that a faster engine or machine does not outrun it.
+  // A run that finished first (exit 0), or that the signal reached before sag_dem installed
+  // its handler (killed, 128 + SIGINT), proves nothing: the next fraction is tried.
+  fs::path c_dir;
+  int tried = 0;
+  for (const double fraction : {0.5, 0.3, 0.7, 0.2, 0.85}) {
+    const fs::path out = dir / ("c" + std::to_string(tried++));
+    auto c = run_command(
+        "timeout --preserve-status -s INT " + std::to_string(fraction * a_seconds) + " " +
+        dem("run " + cfg.string() + speed + " --out " + out.string() + " --quiet"));
+    if (c.exit_code != 1) continue;
+    EXPECT_NE(c.err.find("interrupted by signal"), std::string::npos) << c.err;
+    ASSERT_TRUE(fs::exists(out / "checkpoint.sgck")) << c.err;
+    c_dir = out;
+    break;
+  }
+  ASSERT_FALSE(c_dir.empty()) << "no run was interrupted (A took " << a_seconds << " s)";
+  auto c2 = run_command(dem("resume " + (c_dir / "checkpoint.sgck").string() + " --quiet"));
+  ASSERT_EQ(c2.exit_code, 0) << c2.err;
+  const Outputs oc = outputs(c_dir);
   EXPECT_TRUE(oa.csv == oc.csv) << "time series differ after SIGINT and resume";
   EXPECT_TRUE(oa.vtk_last == oc.vtk_last);
   EXPECT_EQ(oa.probes, oc.probes);
-  const auto jb = nlohmann::json::parse(read(dir / "b" / "summary.json"));
-  EXPECT_EQ(jb["timings"]["sessions"].get<int>(), 2);
 }
 
 // The same for a periodic slice (wrapped positions, straddling pairs, the open mesh), resumed
