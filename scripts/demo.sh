@@ -16,7 +16,7 @@ echo "== Stage 0: the paper's §2 ball-trajectory model on its 6 m drum (sag_the
 "$build/apps/sag_theory" --json > "$out/theory.json"
 
 echo "== Stage 1: one DEM run of the default charge in the paper's drum at 1.5 rad/s (sag_dem)"
-echo "   (10,000 x 75 mm ore, 24 lifters; about 10 minutes on 2 cores)"
+echo "   (10,000 x 75 mm ore, 24 lifters; about 1.5 minutes on 2 cores)"
 "$build/apps/sag_dem" run data/sag_dem.toml --out "$out/dem" --quiet
 /usr/bin/python3 - "$out/dem/summary.json" <<'PY'
 import json, sys
