@@ -321,7 +321,7 @@ void MeshBvh::candidates(const Vec3& centre, double radius, double skin,
 
 void MeshBvh::filter_candidates(const Vec3& centre, double radius, double skin,
                                 const std::uint32_t* from, std::size_t n_from,
-                                std::vector<std::uint32_t>& out, double* nearest,
+                                std::vector<std::uint32_t>& out,
                                 std::vector<double>* distances) const {
   // The predicate of candidates(): exact box overlap with the query cube, then the exact
   // point–triangle distance, with the same arithmetic.
@@ -333,7 +333,6 @@ void MeshBvh::filter_candidates(const Vec3& centre, double radius, double skin,
   box.max = centre + Vec3{reach, reach, reach};
   const Impl& m = *impl_;
   const double reach2 = reach * reach;
-  double nearest2 = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < n_from; ++k) {
     const std::uint32_t t = from[k];
     if (!m.boxes[t].overlaps(box)) continue;
@@ -342,11 +341,9 @@ void MeshBvh::filter_candidates(const Vec3& centre, double radius, double skin,
                                                       m.vertices[tri[1]], m.vertices[tri[2]]);
     const double d2 = norm2(centre - cp.point);
     if (d2 > reach2) continue;
-    nearest2 = std::min(nearest2, d2);
     out.push_back(t);
     if (distances != nullptr) distances->push_back(std::sqrt(d2));
   }
-  if (nearest != nullptr) *nearest = std::sqrt(nearest2);
 }
 
 }  // namespace sagmill::dem

@@ -68,7 +68,6 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
   const std::size_t old_n = old_offset_.empty() ? 0 : old_offset_.size() - 1;
   centre0_.resize(n);
   reach_.resize(n);
-  nearest_.resize(n, std::numeric_limits<double>::infinity());
   offset_.assign(n + 1, 0);
   wide_.resize(n);
   const double tol = features_->length_tolerance();
@@ -117,7 +116,7 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
         wb.radius = radius[i] + wide_skin;
       }
       bvh_->filter_candidates(c, radius[i], bound + extra, wb.ids.data(), wb.ids.size(), found,
-                              &nearest_[i], &found_dist);
+                              &found_dist);
       // No triangle within `need`: every triangle is at least the distance field's bound
       // away, so the empty cache holds up to there.
       reach_[i] = found.empty() ? std::max(need, bvh_->distance_lower_bound(c)) : need;
@@ -142,8 +141,7 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
 
 void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
   const std::size_t n = order.size();
-  if (offset_.size() != n + 1 || centre0_.size() != n || nearest_.size() != n ||
-      dist_.size() != ids_.size())
+  if (offset_.size() != n + 1 || centre0_.size() != n || dist_.size() != ids_.size())
     return;  // no cache of these spheres
   std::vector<std::size_t> offset(n + 1, 0);
   std::vector<std::uint32_t> ids;
@@ -152,7 +150,6 @@ void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
   dist.reserve(dist_.size());
   std::vector<Vec3> centre0(n);
   std::vector<double> reach(n);
-  std::vector<double> nearest(n);
   std::vector<WideBall> wide(wide_.size() == n ? n : 0);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t o = order[k];
@@ -163,7 +160,6 @@ void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
     offset[k + 1] = ids.size();
     centre0[k] = centre0_[o];
     reach[k] = reach_[o];
-    nearest[k] = nearest_[o];
     if (!wide.empty()) wide[k] = std::move(wide_[o]);
   }
   offset_.swap(offset);
@@ -171,7 +167,6 @@ void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
   dist_.swap(dist);
   centre0_.swap(centre0);
   reach_.swap(reach);
-  nearest_.swap(nearest);
   wide_.swap(wide);
 }
 
@@ -184,21 +179,19 @@ void MeshDrumWall::find_contacts(std::size_t i, const Vec3& centre, double radiu
     const std::size_t begin = offset_[i], end = offset_[i + 1];
     if (begin == end) return;  // nothing within reach: most of the charge, most steps
     // A cached triangle d from centre0 is at least d − moved from the sphere's centre
-    // (triangle inequality; tol covers the rounding), and one r + tol or more away cannot
-    // touch it (nor yield a contact of its patch, edge or vertex: see sphere_mesh_contacts).
-    // A sphere one layer in from the liner touches none of them.
+    // (triangle inequality), and one r + 3 tol + 2 (r + 2 tol) δ or more away can yield no
+    // contact (nor one of its patch, edge or vertex: the rules' lateral slack, δ the patches'
+    // deviation from flat; see sphere_mesh_contacts). The cache is nearest first, so the
+    // triangles in reach are a prefix, empty for a sphere one layer in from the liner.
+    // sphere_mesh_contacts takes its candidates in any order: the contacts and their order
+    // are the same as from the whole cache.
     const double tol = features_->length_tolerance();
-    if (nearest_[i] - moved >= radius + tol) return;
-    // The cache is nearest first: the triangles in reach are a prefix. "In reach" allows
-    // for the rules' lateral slack (a flat patch's triangles may deviate from its plane by
-    // patch_deviation; see sphere_mesh_contacts), so no triangle beyond could add a
-    // contact, and sphere_mesh_contacts takes its candidates in any order: the contacts and
-    // their order are the same as from the whole cache.
     const double out_of_reach =
         radius + moved + 3.0 * tol + 2.0 * (radius + 2.0 * tol) * features_->patch_deviation();
-    std::size_t in_reach = begin + 1;
+    std::size_t in_reach = begin;
     while (in_reach < end && static_cast<double>(dist_[in_reach]) < out_of_reach)
       ++in_reach;
+    if (in_reach == begin) return;
     sphere_mesh_contacts(*features_, ids_.data() + begin, in_reach - begin, c, radius, out);
   } else {
     thread_local std::vector<std::uint32_t> direct;

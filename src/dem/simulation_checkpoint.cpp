@@ -370,7 +370,6 @@ void MeshDrumWall::restore_state(const std::string& bytes) {
   // The distances from centre0 to the cached triangles, as rebuild() found them (same
   // arithmetic), and so the nearest-first order (a file of an earlier build may list a
   // cache in id order).
-  nearest_.assign(centre0_.size(), std::numeric_limits<double>::infinity());
   dist_.assign(ids_.size(), 0.0f);
   std::vector<std::uint32_t> again, ids;
   std::vector<double> distances;
@@ -382,7 +381,7 @@ void MeshDrumWall::restore_state(const std::string& bytes) {
                  ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i + 1]));
     std::sort(again.begin(), again.end());
     bvh_->filter_candidates(centre0_[i], 0.0, std::numeric_limits<double>::max(), again.data(),
-                            again.size(), ids, &nearest_[i], &distances);
+                            again.size(), ids, &distances);
     if (ids.size() != again.size()) {
       throw InputError("checkpoint: the drum's contact cache is inconsistent");
     }

@@ -59,11 +59,10 @@ class MeshBvh {
   /// candidates(centre, radius, skin) restricted to `from` (ascending, unique), which must
   /// hold every triangle within radius + skin of centre (e.g. the candidates of a larger
   /// sphere that contains this one): the same ids in the same order, without a tree walk.
-  /// With `nearest`, also the exact distance from centre to the closest of them (+∞ when
-  /// there is none); with `distances`, the exact distance to each of them (same order).
+  /// With `distances`, also the exact distance from centre to each of them (same order).
   void filter_candidates(const Vec3& centre, double radius, double skin, const std::uint32_t* from,
                          std::size_t n_from, std::vector<std::uint32_t>& out,
-                         double* nearest = nullptr, std::vector<double>* distances = nullptr) const;
+                         std::vector<double>* distances = nullptr) const;
 
   /// A lower bound of the distance from p to the mesh, from a coarse distance field built
   /// with the tree (about 2^21 cells over the mesh's box; 0 outside it, at most 6 cells).

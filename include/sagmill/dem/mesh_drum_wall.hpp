@@ -112,7 +112,6 @@ class MeshDrumWall : public Wall {
   std::vector<float> dist_;
   std::vector<Vec3> centre0_;
   std::vector<double> reach_;            // see the header comment
-  std::vector<double> nearest_;          // distance from centre0_ to the closest cached triangle
   std::vector<std::size_t> old_offset_;  // the previous cache, during rebuild()
   std::vector<std::uint32_t> old_ids_;
   std::vector<float> old_dist_;
