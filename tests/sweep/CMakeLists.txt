@@ -1,0 +1,4 @@
+file(GLOB SAGMILL_SWEEP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(SAGMILL_SWEEP_TESTS)
+  sagmill_add_gtest(test_sweep SOURCES ${SAGMILL_SWEEP_TESTS} DEPS sagmill::sweep LABELS unit)
+endif()
