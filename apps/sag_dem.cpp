@@ -25,10 +25,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app_common.hpp"
+#include "sagmill/dem/measure/mill_run.hpp"
 #include "sagmill/dem/mesh_io.hpp"
 #include "sagmill/dem/mill.hpp"
-#include "sagmill/dem/probes.hpp"
-#include "sagmill/dem/steady_state.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/config.hpp"
@@ -55,12 +54,8 @@ extern "C" void on_signal(int s) {
 
 // --- configuration ----------------------------------------------------------------------------
 
-struct RunSettings {
-  double max_time_s = 40.0;         ///< rotation time after which an unsettled run stops
-  double average_s = 10.0;          ///< averaging window once steady
-  double sample_interval_s = 0.01;  ///< probe sample interval
-  dem::SteadyStateSettings steady;
-  double steady_floor_per_kg = 1e-3;  ///< J/kg (KE) and W/kg (power) below which a series is steady
+/// What the app writes beside the protocol's results.
+struct OutputSettings {
   bool vtk = true;
   double vtk_interval_s = 1.0;  ///< 0: only the final frame
   bool png = true;
@@ -82,22 +77,12 @@ struct Setup {
   std::string config_hash;
   dem::MillSpec mill;
   dem::ProbeSettings probes;
-  RunSettings run;
+  dem::RunProtocol protocol;
+  OutputSettings output;
 };
 
-RunSettings read_run_settings(const io::ConfigSection& root) {
-  RunSettings r;
-  const auto run = root.section("run");
-  r.max_time_s = run.get_double("max_time_s", r.max_time_s, {0.0, 1e6, true, false});
-  r.average_s = run.get_double("average_s", r.average_s, {0.0, 1e6, true, false});
-  r.sample_interval_s =
-      run.get_double("sample_interval_s", r.sample_interval_s, {0.0, 10.0, true, false});
-  const auto st = root.section("steady_state");
-  r.steady.window_s = st.get_double("window_s", 1.0, {0.0, 1e5, true, false});
-  r.steady.windows = static_cast<std::size_t>(st.get_int("windows", 3, 2, 1000));
-  r.steady.relative_tolerance = st.get_double("relative_tolerance", 0.05, {0.0, 10.0, true, false});
-  r.steady_floor_per_kg =
-      st.get_double("absolute_floor_per_kg", r.steady_floor_per_kg, io::Range::non_negative());
+OutputSettings read_output_settings(const io::ConfigSection& root) {
+  OutputSettings r;
   const auto out = root.section("output");
   r.vtk = out.get_bool("vtk", r.vtk);
   r.vtk_interval_s = out.get_double("vtk_interval_s", r.vtk_interval_s, {0.0, 1e6});
@@ -120,7 +105,8 @@ Setup load_setup(const std::string& source, const std::string& text, const fs::p
   const auto root = cfg.root();
   s.mill = dem::read_mill_spec(root, base_dir);
   s.probes = dem::ProbeSettings::from_config(root.section("probes"));
-  s.run = read_run_settings(root);
+  s.protocol = dem::RunProtocol::from_config(root);
+  s.output = read_output_settings(root);
   cfg.reject_unknown_keys();
   s.overrides = ov;
   if (ov.max_time_s) {
@@ -128,20 +114,16 @@ Setup load_setup(const std::string& source, const std::string& text, const fs::p
       throw sagmill::InputError("--max-time " + io::format_double(*ov.max_time_s) +
                                 " s: allowed range (0, 1e6] s");
     }
-    s.run.max_time_s = *ov.max_time_s;
+    s.protocol.max_time_s = *ov.max_time_s;
   }
   if (ov.average_s) {
     if (!(*ov.average_s > 0.0 && *ov.average_s <= 1e6)) {
       throw sagmill::InputError("--average " + io::format_double(*ov.average_s) +
                                 " s: allowed range (0, 1e6] s");
     }
-    s.run.average_s = *ov.average_s;
+    s.protocol.average_s = *ov.average_s;
   }
-  if (s.run.average_s > s.run.max_time_s) {
-    throw sagmill::InputError("the averaging window " + io::format_double(s.run.average_s) +
-                              " s must not exceed the maximum time " +
-                              io::format_double(s.run.max_time_s) + " s");
-  }
+  s.protocol.validate(source);
   const double radius = 0.5 * s.mill.drum.diameter_m;
   const double critical = std::sqrt(9.81 / radius);
   if (speed) {
@@ -170,11 +152,8 @@ Setup load_setup_file(const std::optional<std::string>& config, const Overrides&
 
 // --- the run ----------------------------------------------------------------------------------
 
+/// The app's own loop state (the protocol's is in dem::MillRun).
 struct LoopState {
-  bool averaging = false;
-  bool steady = false;
-  double steady_since_s = 0.0;
-  double average_start_s = 0.0;
   double next_vtk_s = 0.0;
   std::uint64_t vtk_frames = 0;
   double next_checkpoint_s = 0.0;
@@ -184,34 +163,27 @@ struct LoopState {
   std::uint64_t sessions = 1;
 };
 
+// The front end over dem::MillRun: VTK frames, checkpoints, signals, progress and the
+// output files.
 class Run {
  public:
   Run(Setup setup, fs::path out, bool quiet)
       : s_(std::move(setup)), out_(std::move(out)), quiet_(quiet || !isatty(fileno(stderr))) {}
 
   int start() {
-    mill_ = std::make_unique<dem::Mill>(s_.mill);
-    init_probes();
+    run_ = std::make_unique<dem::MillRun>(s_.mill, s_.probes, s_.protocol);
     const auto t0 = Clock::now();
     if (!quiet_) std::fprintf(stderr, "sag_dem: filling the drum ...\n");
-    mill_->fill();
+    run_->fill();
     state_.fill_wall_s = seconds_since(t0);
     state_.next_vtk_s = 0.0;
-    state_.next_checkpoint_s = s_.run.checkpoint_interval_s;
+    state_.next_checkpoint_s = s_.output.checkpoint_interval_s;
     return loop();
   }
 
   int resume(const io::CheckpointFile& f, bool report_only = false) {
-    mill_ = std::make_unique<dem::Mill>(s_.mill);
-    init_probes();
-    mill_->restore_state(f);
-    series_.restore(f, "app.series");
-    window_.restore(f, "app.window");
-    spectra_.restore(f, "app.spectra", mill_->simulation().materials());
-    state_.averaging = f.get_u64("app.loop.averaging") != 0;
-    state_.steady = f.get_u64("app.loop.steady") != 0;
-    state_.steady_since_s = f.get_f64("app.loop.steady_since_s");
-    state_.average_start_s = f.get_f64("app.loop.average_start_s");
+    run_ = std::make_unique<dem::MillRun>(s_.mill, s_.probes, s_.protocol);
+    run_->restore(f, "app");
     state_.next_vtk_s = f.get_f64("app.loop.next_vtk_s");
     state_.vtk_frames = f.get_u64("app.loop.vtk_frames");
     state_.next_checkpoint_s = f.get_f64("app.loop.next_checkpoint_s");
@@ -219,12 +191,6 @@ class Run {
     state_.rotate_wall_s = f.get_f64("app.loop.rotate_wall_s");
     state_.rotate_steps = f.get_u64("app.loop.rotate_steps");
     state_.sessions = f.get_u64("app.loop.sessions") + 1;
-    // The steady-state detector is a function of the samples: feed them again.
-    const auto t = series_.column("t_s");
-    const auto ke = series_.column("kinetic_energy_j");
-    const auto pw = series_.column("power_w");
-    for (std::size_t k = 0; k < t.size(); ++k)
-      feed_detector(t[k], ke[k], pw[k]);
     if (report_only) {
       finish(true);
       return 0;
@@ -237,48 +203,16 @@ class Run {
     return std::chrono::duration<double>(Clock::now() - t0).count();
   }
 
-  void init_probes() {
-    s_.probes.drum_radius_m = mill_->radius_m();
-    s_.probes.drum_length_m = mill_->length_m();
-    s_.probes.drum_volume_m3 = mill_->volume_m3();
-    if (s_.probes.profile_smooth_deg < 0.0) {  // default: one lifter spacing
-      const int lifters =
-          s_.mill.wall_type == "mesh" && !s_.mill.mesh_imported ? s_.mill.drum.lifters.count : 0;
-      s_.probes.profile_smooth_deg = lifters > 0 ? 360.0 / lifters : 0.0;
-    }
-    s_.probes.validate();
-    series_ = dem::ProbeAccumulator(static_cast<std::size_t>(s_.probes.zone.bins));
-    window_ = dem::ProbeAccumulator(static_cast<std::size_t>(s_.probes.zone.bins));
-    spectra_ = dem::ImpactSpectra(s_.probes);
-    auto st = s_.run.steady;
-    st.absolute_floor = std::max(st.absolute_floor,
-                                 s_.run.steady_floor_per_kg * mill_->fill_report().charge_mass_kg);
-    detector_ = std::make_unique<dem::SteadyStateDetector>(
-        st, std::vector<std::string>{"kinetic_energy_j", "power_w"});
-    schedule_end_s_ = s_.mill.speed.times().back();
-  }
-
-  void feed_detector(double t, double ke, double power) {
-    if (t >= schedule_end_s_) detector_->add(t, {ke, power});
-  }
-
-  dem::DrumState drum_state() const {
-    return {mill_->omega(), mill_->drum_angle_rad(), mill_->drum_torque_z_n_m(),
-            mill_->drum_power_w()};
-  }
+  dem::Mill& mill() { return run_->mill(); }
+  const dem::Mill& mill() const { return run_->mill(); }
 
   int loop() {
-    dem::Simulation& sim = mill_->simulation();
-    sim.set_record_impacts(true);
+    dem::Simulation& sim = mill().simulation();
     // No initialize() here: the engine is initialised by the fill or by restore_state, and a
     // second one would rebuild (and reorder) the neighbour list, which a resumed run must not.
     const double dt = sim.time_step();
-    const auto per_sample = std::max<std::uint64_t>(1, std::llround(s_.run.sample_interval_s / dt));
     const auto session_start = Clock::now();
     const std::uint64_t step0 = sim.step_count();
-    std::vector<dem::ImpactEvent> impacts;
-    std::vector<std::uint32_t> counts;
-    int code = 0;
     for (;;) {
       if (g_signal != 0) {
         state_.rotate_wall_s += seconds_since(session_start);
@@ -289,42 +223,22 @@ class Run {
         std::fprintf(stderr,
                      "sag_dem: interrupted by signal %d at t = %.4f s; checkpoint %s written; "
                      "continue with: sag_dem resume %s\n",
-                     static_cast<int>(g_signal), mill_->time_s(),
+                     static_cast<int>(g_signal), run_->time_s(),
                      (out_ / kCheckpointName).string().c_str(),
                      (out_ / kCheckpointName).string().c_str());
         return sagmill::app::kFailure;
       }
-      const bool averaging_before = state_.averaging;
-      mill_->advance(per_sample);
-      sim.take_impacts(impacts);
-      if (averaging_before) spectra_.add(impacts, sim.materials());
-      dem::ProbeSample p = dem::sample_probes(sim, s_.probes, drum_state(), counts);
-      const double t = mill_->time_s();
-      p.time_s = t;  // time since the start of rotation (the engine's includes the fill)
-      series_.add(p);
-      feed_detector(t, p.kinetic_energy_j, p.drum.power_w);
-      if (state_.averaging) {
-        window_.add(p);
-      } else if (detector_->steady()) {
-        state_.steady = true;
-        state_.steady_since_s = detector_->steady_since_s();
-        state_.averaging = true;
-        state_.average_start_s = t;
-      } else if (t >= s_.run.max_time_s - s_.run.average_s - 0.5 * dt) {
-        state_.averaging = true;  // not settled: average the last window anyway, and say so
-        state_.average_start_s = t;
-      }
-      const bool done =
-          state_.averaging && t >= state_.average_start_s + s_.run.average_s - 0.5 * dt;
-      if (s_.run.vtk && s_.run.vtk_interval_s > 0.0 && t >= state_.next_vtk_s - 0.5 * dt) {
+      const bool done = run_->advance_sample();
+      const double t = run_->time_s();
+      if (s_.output.vtk && s_.output.vtk_interval_s > 0.0 && t >= state_.next_vtk_s - 0.5 * dt) {
         write_vtk(state_.vtk_frames++);
         while (state_.next_vtk_s <= t + 0.5 * dt)
-          state_.next_vtk_s += s_.run.vtk_interval_s;
+          state_.next_vtk_s += s_.output.vtk_interval_s;
       }
       if (done) break;
-      if (s_.run.checkpoint_interval_s > 0.0 && t >= state_.next_checkpoint_s - 0.5 * dt) {
+      if (s_.output.checkpoint_interval_s > 0.0 && t >= state_.next_checkpoint_s - 0.5 * dt) {
         while (state_.next_checkpoint_s <= t + 0.5 * dt)
-          state_.next_checkpoint_s += s_.run.checkpoint_interval_s;
+          state_.next_checkpoint_s += s_.output.checkpoint_interval_s;
         const double wall = state_.rotate_wall_s;
         const auto steps = state_.rotate_steps;
         state_.rotate_wall_s += seconds_since(session_start);
@@ -341,7 +255,7 @@ class Run {
     state_.rotate_steps += sim.step_count() - step0;
     if (!quiet_) std::fprintf(stderr, "\n");
     finish();
-    return code;
+    return 0;
   }
 
   void progress(double t, std::uint64_t steps, double wall) {
@@ -350,15 +264,14 @@ class Run {
     if (printed_ && now - last_print_ < std::chrono::milliseconds(250)) return;  // ≤ 4 Hz
     printed_ = true;
     last_print_ = now;
-    const double end =
-        state_.averaging ? state_.average_start_s + s_.run.average_s : s_.run.max_time_s;
+    const double end = run_->planned_end_s();
     const double rate = wall > 0.0 ? static_cast<double>(steps) / wall : 0.0;
     const double sim_rate = wall > 0.0 ? (t - start_t_) / wall : 0.0;
     if (start_t_ < 0.0) start_t_ = t;
     const double eta = sim_rate > 0.0 ? (end - t) / sim_rate : 0.0;
     std::fprintf(
         stderr, "\rsag_dem: t = %8.3f s of <= %.1f s  %s  %9.0f steps/s  ETA %6.0f s   ", t, end,
-        state_.averaging ? (state_.steady ? "averaging" : "averaging (unsettled)") : "settling ",
+        run_->averaging() ? (run_->steady() ? "averaging" : "averaging (unsettled)") : "settling ",
         rate, eta);
     std::fflush(stderr);
   }
@@ -368,13 +281,13 @@ class Run {
   }
 
   void write_vtk(std::uint64_t frame) const {
-    const dem::Simulation& sim = mill_->simulation();
+    const dem::Simulation& sim = mill().simulation();
     const dem::ParticleData& p = sim.particles();
     std::vector<std::uint32_t> counts;
     sim.particle_contact_counts(counts);
     io::VtkPolyData d;
     char t[64];
-    std::snprintf(t, sizeof t, "t = %.6g s, omega = %.6g rad/s", mill_->time_s(), mill_->omega());
+    std::snprintf(t, sizeof t, "t = %.6g s, omega = %.6g rad/s", mill().time_s(), mill().omega());
     d.title = title(std::string("particles, ") + t);
     io::VtkPolyData::Vectors vel{"velocity_m_s", {}}, omega{"angular_velocity_rad_s", {}};
     io::VtkPolyData::Scalars radius{"radius_m", {}}, mat{"material", {}}, nc{"contacts", {}},
@@ -395,9 +308,9 @@ class Run {
     std::snprintf(name, sizeof name, "particles_%06llu.vtk",
                   static_cast<unsigned long long>(frame));
     io::write_vtk_polydata(out_ / "vtk" / name, d);
-    if (const dem::TriangleMesh* mesh = mill_->mesh()) {
+    if (const dem::TriangleMesh* mesh = mill().mesh()) {
       std::snprintf(name, sizeof name, "drum_%06llu.vtk", static_cast<unsigned long long>(frame));
-      dem::write_mesh(out_ / "vtk" / name, dem::rotated_about_z(*mesh, mill_->drum_angle_rad()),
+      dem::write_mesh(out_ / "vtk" / name, dem::rotated_about_z(*mesh, mill().drum_angle_rad()),
                       dem::MeshFileFormat::vtk, title(std::string("drum mesh, ") + t));
     }
   }
@@ -418,14 +331,7 @@ class Run {
     f.put_f64("app.max_time_s", ov.max_time_s.value_or(0.0));
     f.put_u64("app.average_override", ov.average_s ? 1 : 0);
     f.put_f64("app.average_s", ov.average_s.value_or(0.0));
-    mill_->save_state(f);
-    series_.save(f, "app.series");
-    window_.save(f, "app.window");
-    spectra_.save(f, "app.spectra");
-    f.put_u64("app.loop.averaging", state_.averaging);
-    f.put_u64("app.loop.steady", state_.steady);
-    f.put_f64("app.loop.steady_since_s", state_.steady_since_s);
-    f.put_f64("app.loop.average_start_s", state_.average_start_s);
+    run_->save(f, "app");
     f.put_f64("app.loop.next_vtk_s", state_.next_vtk_s);
     f.put_u64("app.loop.vtk_frames", state_.vtk_frames);
     f.put_f64("app.loop.next_checkpoint_s", state_.next_checkpoint_s);
@@ -436,148 +342,27 @@ class Run {
     f.write(out_ / kCheckpointName);
   }
 
-  static nlohmann::json stat_json(const dem::MeanWithError& m, double scale = 1.0) {
-    return {{"mean", m.mean * scale},
-            {"standard_error", m.standard_error * scale},
-            {"samples", m.samples},
-            {"batches", m.batches}};
-  }
-
-  nlohmann::json probes_json(const dem::ProbeAccumulator& window_) const {
-    const auto& z = s_.probes.zone;
-    const double R = s_.probes.drum_radius_m;
-    nlohmann::json bins = nlohmann::json::array();
-    const auto all = window_.bin_stats(false), free = window_.bin_stats(true);
-    for (int b = 0; b < z.bins; ++b) {
-      const double w = (z.x_max - z.x_min) / z.bins;
-      bins.push_back({{"x_min_m", (z.x_min + b * w) * R},
-                      {"x_max_m", (z.x_min + (b + 1) * w) * R},
-                      {"all", stat_json(all[static_cast<std::size_t>(b)])},
-                      {"free_flight", stat_json(free[static_cast<std::size_t>(b)])}});
-    }
-    const std::vector<double> profile = window_.mean_band_mass();
-    const auto profile_angles = dem::shoulder_and_toe(
-        profile, s_.probes.profile_bin_deg, s_.probes.profile_threshold, s_.probes.smooth_bins());
-    nlohmann::json spectra = nlohmann::json::array();
-    const double span = window_.size() * s_.run.sample_interval_s;
-    for (const auto& [key, p] : spectra_.pairs()) {
-      nlohmann::json edges = nlohmann::json::array(), ci = nlohmann::json::array(),
-                     cd = nlohmann::json::array();
-      for (std::size_t b = 0; b <= p.impact.bins(); ++b)
-        edges.push_back(p.impact.lower_edge(b));
-      for (std::size_t b = 0; b < p.impact.bins(); ++b) {
-        ci.push_back(p.impact.count(b));
-        cd.push_back(p.dissipated.count(b));
-      }
-      spectra.push_back({{"pair", p.name},
-                         {"impacts", p.impacts},
-                         {"impacts_per_s", span > 0.0 ? p.impacts / span : 0.0},
-                         {"impact_energy_j", p.impact_energy_j},
-                         {"dissipated_energy_j", p.dissipated_energy_j},
-                         {"bin_edges_j", edges},
-                         {"impact_counts", ci},
-                         {"dissipated_counts", cd},
-                         {"impact_underflow", p.impact.underflow()},
-                         {"impact_overflow", p.impact.overflow()},
-                         {"dissipated_underflow", p.dissipated.underflow()},
-                         {"dissipated_overflow", p.dissipated.overflow()}});
-    }
-    return {
-        {"dropping_zone",
-         {{"region_r",
-           {{"x_min", z.x_min},
-            {"x_max", z.x_max},
-            {"y_min", z.y_min},
-            {"y_max", z.y_max},
-            {"r_max", z.r_max},
-            {"bins", z.bins}}},
-          {"region_m",
-           {{"x_min", z.x_min * R},
-            {"x_max", z.x_max * R},
-            {"y_min", z.y_min * R},
-            {"y_max", z.y_max * R},
-            {"r_max", z.r_max * R}}},
-          {"nz_all", stat_json(window_.stat("nz_all"))},
-          {"nz_free_flight", stat_json(window_.stat("nz_free"))},
-          {"bins", bins}}},
-        {"power_kw", stat_json(window_.stat("power_w"), 1e-3)},
-        {"torque_kn_m", stat_json(window_.stat("torque_n_m"), 1e-3)},
-        {"omega_rad_s", stat_json(window_.stat("omega_rad_s"))},
-        {"kinetic_energy_j", stat_json(window_.stat("kinetic_energy_j"))},
-        {"contacts", stat_json(window_.stat("contacts"))},
-        {"free_flight_fraction", stat_json(window_.stat("free_flight_fraction"))},
-        {"carried_over_fraction", stat_json(window_.stat("carried_over_fraction"))},
-        {"shoulder_deg", profile_angles.first},
-        {"toe_deg", profile_angles.second},
-        {"shoulder_deg_per_sample", stat_json(window_.stat("shoulder_deg"))},
-        {"toe_deg_per_sample", stat_json(window_.stat("toe_deg"))},
-        {"charge_profile",
-         {{"bin_deg", s_.probes.profile_bin_deg},
-          {"band_r", s_.probes.shell_band},
-          {"threshold", s_.probes.profile_threshold},
-          {"smooth_deg", s_.probes.smooth_bins() * s_.probes.profile_bin_deg},
-          {"first_bin_start_deg", -180.0},
-          {"mean_mass_kg", profile}}},
-        {"com_angle_deg", stat_json(window_.stat("com_angle_deg"))},
-        {"com_radius_m", stat_json(window_.stat("com_radius_m"))},
-        {"impact_spectra", spectra},
-        {"angle_convention",
-         "degrees from the lowest point of the shell (-y), positive in the direction of rotation "
-         "(omega > 0: counter-clockwise seen from +z): shoulder > 0, toe < 0"}};
-  }
-
   // Writes the outputs. `interrupted`: a run stopped by a signal (or summarised from its
   // checkpoint) before its end; when it had not begun averaging, the probes are averaged
   // over the last average_s of what there is, and the summary says so.
   void finish(bool interrupted = false) {
-    const dem::ProbeAccumulator* window = &window_;
-    dem::ProbeAccumulator tail;
-    if (interrupted && window_.size() == 0) {
-      const auto ts = series_.column("t_s");
-      tail = series_.tail((ts.empty() ? 0.0 : ts.back()) - s_.run.average_s);
-      window = &tail;
-    }
-    const dem::Simulation& sim = mill_->simulation();
-    const auto fr = mill_->fill_report();
-    const auto cs = mill_->charge_state();
-    const double R = mill_->radius_m();
+    const dem::Simulation& sim = mill().simulation();
+    const auto fr = mill().fill_report();
+    const auto cs = mill().charge_state();
+    const double R = mill().radius_m();
     const double critical = std::sqrt(9.81 / R);
-    const auto spread = detector_->last_relative_spread();
     const int threads = omp_get_max_threads();
     std::vector<std::pair<fs::path, std::string>> files;
-    // Time series.
-    std::vector<std::string> header = dem::ProbeSample::columns();
-    for (int b = 0; b < s_.probes.zone.bins; ++b)
-      header.push_back("nz_bin_" + std::to_string(b));
-    io::CsvWriter csv(header);
-    csv.comment(io::provenance_comment(kTool, s_.config_hash).substr(2));
-    csv.comment(
-        "sag_dem probe samples every " + io::format_double(s_.run.sample_interval_s) +
-        " s of rotation; drum axis z, gravity -y, omega > 0 counter-clockwise seen from +z; "
-        "angles from the bottom of the shell toward the rotation; nz_bin_k counts all particles");
-    const auto cols = dem::ProbeSample::columns();
-    std::vector<std::vector<double>> data;
-    for (const auto& c : cols)
-      data.push_back(series_.column(c));
-    std::vector<std::vector<double>> bins;
-    for (int b = 0; b < s_.probes.zone.bins; ++b)
-      bins.push_back(series_.bin_column(static_cast<std::size_t>(b), false));
-    for (std::size_t k = 0; k < series_.size(); ++k) {
-      std::vector<double> row;
-      for (const auto& c : data)
-        row.push_back(c[k]);
-      for (const auto& c : bins)
-        row.push_back(c[k]);
-      csv.row(row);
-    }
-    files.emplace_back(out_ / "timeseries.csv", csv.str());
+    files.emplace_back(
+        out_ / "timeseries.csv",
+        run_->timeseries_csv(io::provenance_comment(kTool, s_.config_hash).substr(2)));
     // Cross-section snapshot of the final state (for the PNG).
     {
       const dem::ParticleData& p = sim.particles();
       io::CsvWriter snap({"x_m", "y_m", "z_m", "speed_m_s", "radius_m", "material"});
       snap.comment(io::provenance_comment(kTool, s_.config_hash).substr(2));
-      snap.comment("final state at t = " + io::format_double(mill_->time_s()) +
-                   " s, omega = " + io::format_double(mill_->omega()) + " rad/s");
+      snap.comment("final state at t = " + io::format_double(mill().time_s()) +
+                   " s, omega = " + io::format_double(mill().omega()) + " rad/s");
       for (std::size_t i = 0; i < p.size(); ++i) {
         snap.row(std::vector<double>{
             p.x[i], p.y[i], p.z[i],
@@ -597,9 +382,9 @@ class Run {
         {"drum",
          {{"wall", s_.mill.wall_type},
           {"radius_m", R},
-          {"inner_radius_m", mill_->inner_radius_m()},
-          {"length_m", mill_->length_m()},
-          {"volume_m3", mill_->volume_m3()},
+          {"inner_radius_m", mill().inner_radius_m()},
+          {"length_m", mill().length_m()},
+          {"volume_m3", mill().volume_m3()},
           {"critical_speed_rad_s", critical},
           {"slice",
            {{"enabled", fr.slice},
@@ -618,8 +403,8 @@ class Run {
         {"speed",
          {{"schedule_time_s", s_.mill.speed.times()},
           {"schedule_omega_rad_s", s_.mill.speed.omegas()},
-          {"final_omega_rad_s", mill_->omega()},
-          {"fraction_of_critical", mill_->omega() / critical}}},
+          {"final_omega_rad_s", mill().omega()},
+          {"fraction_of_critical", mill().omega() / critical}}},
         {"fill",
          {{"method", fr.method},
           {"ore_count", fr.ore_count},
@@ -635,36 +420,12 @@ class Run {
         {"simulation",
          {{"time_step_s", sim.time_step()},
           {"rayleigh_time_s", sim.rayleigh_time()},
-          {"rotation_time_s", mill_->time_s()},
+          {"rotation_time_s", mill().time_s()},
           {"steps", sim.step_count()},
           {"neighbor_rebuilds", sim.neighbor_rebuilds()},
-          {"stale_wall_queries", mill_->stale_queries()}}},
-        {"steady_state",
-         {{"reached", state_.steady},
-          {"detected_at_s",
-           state_.steady ? nlohmann::json(state_.steady_since_s) : nlohmann::json(nullptr)},
-          {"monitored", {"kinetic_energy_j", "power_w"}},
-          {"window_s", s_.run.steady.window_s},
-          {"windows", s_.run.steady.windows},
-          {"relative_tolerance", s_.run.steady.relative_tolerance},
-          {"last_relative_spread",
-           {{"kinetic_energy_j", spread.size() > 0 ? spread[0] : 0.0},
-            {"power_w", spread.size() > 1 ? spread[1] : 0.0}}},
-          {"max_time_s", s_.run.max_time_s},
-          {"average_start_s", window == &window_ ? state_.average_start_s
-                              : tail.size() > 0  ? tail.column("t_s").front()
-                                                 : 0.0},
-          {"average_end_s", mill_->time_s()},
-          {"average_samples", window->size()},
-          {"interrupted", interrupted},
-          {"note", interrupted && !state_.averaging
-                       ? "INTERRUPTED before steady state: probes averaged over the last "
-                         "average_s of the samples so far (shoulder/toe: per-sample means)"
-                   : interrupted   ? "INTERRUPTED while averaging: probes over the samples so far"
-                   : state_.steady ? "probes averaged over the steady window"
-                                   : "DID NOT SETTLE within max_time_s: probes averaged over "
-                                     "the last average_s anyway"}}},
-        {"probes", probes_json(*window)},
+          {"stale_wall_queries", mill().stale_queries()}}},
+        {"steady_state", run_->steady_state_json(interrupted)},
+        {"probes", run_->probes_json(interrupted)},
         {"charge_state_final",
          {{"centre_of_mass_m", {cs.centre_of_mass.x, cs.centre_of_mass.y, cs.centre_of_mass.z}},
           {"fraction_at_shell", cs.fraction_at_shell},
@@ -702,16 +463,16 @@ class Run {
           {"nz_free_flight", scaled(pr["dropping_zone"]["nz_free_flight"])},
           {"charge_mass_kg", k * fr.charge_mass_kg}};
     }
-    if (s_.run.vtk) write_vtk(state_.vtk_frames++);  // the final frame
+    if (s_.output.vtk) write_vtk(state_.vtk_frames++);  // the final frame
     nlohmann::json outputs = {{"summary", "summary.json"},
                               {"timeseries", "timeseries.csv"},
                               {"snapshot", "snapshot.csv"},
-                              {"vtk_frames", s_.run.vtk ? state_.vtk_frames : 0}};
+                              {"vtk_frames", s_.output.vtk ? state_.vtk_frames : 0}};
     j["outputs"] = outputs;
     files.emplace_back(out_ / "summary.json", j.dump(2) + "\n");
     for (const auto& [path, text] : files)
       io::write_file_atomically(path, text);
-    if (s_.run.png) plot();
+    if (s_.output.png) plot();
     if (!quiet_) print_summary(j);
   }
 
@@ -784,11 +545,7 @@ class Run {
   Setup s_;
   fs::path out_;
   bool quiet_;
-  std::unique_ptr<dem::Mill> mill_;
-  dem::ProbeAccumulator series_, window_;
-  dem::ImpactSpectra spectra_;
-  std::unique_ptr<dem::SteadyStateDetector> detector_;
-  double schedule_end_s_ = 0.0;
+  std::unique_ptr<dem::MillRun> run_;
   double start_t_ = -1.0;
   bool printed_ = false;
   Clock::time_point last_print_;
