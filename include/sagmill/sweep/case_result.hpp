@@ -33,15 +33,15 @@ struct Case {
 /// domain: for a slice, of the slice).
 struct SpeedPoint {
   double omega_rad_s = 0.0;
-  Estimate nz;       ///< particles in the dropping zone
-  Estimate nz_free;  ///< of them, in free flight
+  Estimate nz;                    ///< particles in the dropping zone
+  Estimate nz_free;               ///< of them, in free flight
   std::vector<Estimate> nz_bins;  ///< per sub-bin along x (the paper's Fig. 6a)
   Estimate power_w;
   Estimate torque_n_m;
-  bool steady = false;           ///< the steady-state test passed before averaging
-  double settle_s = 0.0;         ///< simulated time before averaging began (transient)
-  double average_s = 0.0;        ///< simulated time averaged
-  double dem_seconds = 0.0;      ///< simulated time spent on this point (settle + average)
+  bool steady = false;       ///< the steady-state test passed before averaging
+  double settle_s = 0.0;     ///< simulated time before averaging began (transient)
+  double average_s = 0.0;    ///< simulated time averaged
+  double dem_seconds = 0.0;  ///< simulated time spent on this point (settle + average)
 };
 
 enum class CaseStatus { ok, edge, failed };
@@ -56,7 +56,7 @@ struct CaseResult {
   std::string strategy;
   std::vector<SpeedPoint> points;  ///< sorted by speed
   Optimum optimum;
-  Estimate power_at_optimum_w;   ///< interpolated at the optimum (ok), else at the argmax
+  Estimate power_at_optimum_w;  ///< interpolated at the optimum (ok), else at the argmax
   Estimate torque_at_optimum_n_m;
   double full_drum_factor = 1.0;  ///< slice → full drum factor of extensive figures
   double fill_seconds = 0.0;      ///< simulated time of filling and settling at rest
