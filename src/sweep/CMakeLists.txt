@@ -4,4 +4,4 @@ file(GLOB SAGMILL_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 sagmill_add_module(sweep
   SOURCES ${SAGMILL_SWEEP_SOURCES}
   PUBLIC_DEPS sagmill::dem sagmill::io
-  PRIVATE_DEPS tomlplusplus::tomlplusplus)
+  PRIVATE_DEPS tomlplusplus::tomlplusplus Eigen3::Eigen)
