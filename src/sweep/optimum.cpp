@@ -32,6 +32,10 @@
 //  5. Curvature ≥ 0 or a vertex outside [ω_min, ω_max] is an `edge`. Otherwise the vertex and
 //     the peak NZ get delta-method errors from the fit's covariance, scaled by the reduced χ²
 //     when the residuals scatter more than the stated errors allow (never scaled down).
+//  6. A skewed peak biases the quadratic's vertex systematically; when a cubic over the same
+//     window has a significant x³ term, its maximum's shift from the vertex is added to the
+//     uncertainty. Last, a vertex less than edge_margin uncertainties inside the range is an
+//     `edge`: a noisy curve that rises to the end often fits a spurious peak just inside it.
 
 namespace sagmill::sweep {
 
