@@ -73,8 +73,8 @@ double to_double(const json& v, const std::string& path) {
     if (s == "inf") return std::numeric_limits<double>::infinity();
     if (s == "-inf") return -std::numeric_limits<double>::infinity();
   }
-  fail(path, "expected a number (or \"nan\", \"inf\", \"-inf\"), got " + type_of(v) + " " +
-                 v.dump());
+  fail(path,
+       "expected a number (or \"nan\", \"inf\", \"-inf\"), got " + type_of(v) + " " + v.dump());
 }
 
 std::uint64_t to_u64(const json& v, const std::string& path) {
@@ -190,8 +190,9 @@ std::string diff(const json& a, const json& b, const std::string& path) {
     return "";
   }
   if (a.is_array() && b.is_array()) {
-    if (a.size() != b.size()) return path + " (length " + std::to_string(a.size()) + " vs " +
-                                     std::to_string(b.size()) + ")";
+    if (a.size() != b.size())
+      return path + " (length " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) +
+             ")";
     for (std::size_t i = 0; i < a.size(); ++i) {
       auto d = diff(a[i], b[i], element(path, i));
       if (!d.empty()) return d;

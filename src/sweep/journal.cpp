@@ -114,7 +114,8 @@ JournalContents parse_journal(std::string_view text, const std::string& source) 
 
   const json& h = parsed[0];
   if (!h.is_object() || !h.contains("kind") || h["kind"] != kJournalKind) {
-    throw InputError(at(source, 1) + "not a sagmill sweep journal (the first line has no \"kind\": \"" +
+    throw InputError(at(source, 1) +
+                     "not a sagmill sweep journal (the first line has no \"kind\": \"" +
                      std::string(kJournalKind) + "\")");
   }
   if (!h.contains("format") || !h["format"].is_number_integer() ||
@@ -153,8 +154,8 @@ JournalContents parse_journal(std::string_view text, const std::string& source) 
     if (!d.empty()) {
       throw InputError(source + ": inconsistent journal: case " + key + " is recorded at line " +
                        std::to_string(it->second.second) + " and at line " +
-                       std::to_string(line_no) + " with different results (first difference: " +
-                       d + ")");
+                       std::to_string(line_no) + " with different results (first difference: " + d +
+                       ")");
     }
   }
   return out;
@@ -184,8 +185,8 @@ std::vector<CaseResult> Journal::read(const std::filesystem::path& path,
                                       const std::string& expected_hash) {
   JournalContents c = load(path);
   if (!c.config_hash.empty() && c.config_hash != expected_hash) {
-    throw InputError("journal " + path.string() + " was written for config_hash " +
-                     c.config_hash + ", not for the expected config_hash " + expected_hash);
+    throw InputError("journal " + path.string() + " was written for config_hash " + c.config_hash +
+                     ", not for the expected config_hash " + expected_hash);
   }
   return std::move(c.cases);
 }
@@ -283,8 +284,7 @@ bool Journal::append(const CaseResult& result) {
     const std::string d = first_difference(*old, result);
     if (d.empty()) return false;
     throw InputError("journal " + path_.string() + ": case " + key +
-                     " is already recorded with a different result (first difference: " + d +
-                     ")");
+                     " is already recorded with a different result (first difference: " + d + ")");
   }
   const std::string line = journal_case_line(result);
   ssize_t n = ::write(fd_, line.data(), line.size());
