@@ -58,6 +58,19 @@ std::string type_of(const json& v) {
   return v.type_name();
 }
 
+// The JSON text of a value for messages and comparisons; bytes that are not UTF-8 are
+// replaced rather than thrown on.
+std::string text_of(const json& v) {
+  return v.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+// A value as shown in a message: its type and at most 60 characters of its text.
+std::string shown(const json& v) {
+  std::string t = text_of(v);
+  if (t.size() > 60) t = t.substr(0, 57) + "...";
+  return type_of(v) + " " + t;
+}
+
 const json& member(const json& obj, const std::string& path, const std::string& key) {
   if (!obj.is_object()) fail(path.empty() ? "(record)" : path, "expected an object");
   const auto it = obj.find(key);
@@ -73,8 +86,7 @@ double to_double(const json& v, const std::string& path) {
     if (s == "inf") return std::numeric_limits<double>::infinity();
     if (s == "-inf") return -std::numeric_limits<double>::infinity();
   }
-  fail(path,
-       "expected a number (or \"nan\", \"inf\", \"-inf\"), got " + type_of(v) + " " + v.dump());
+  fail(path, "expected a number (or \"nan\", \"inf\", \"-inf\"), got " + shown(v));
 }
 
 std::uint64_t to_u64(const json& v, const std::string& path) {
@@ -82,7 +94,7 @@ std::uint64_t to_u64(const json& v, const std::string& path) {
   if (v.is_number_integer() && v.get<std::int64_t>() >= 0) {
     return static_cast<std::uint64_t>(v.get<std::int64_t>());
   }
-  fail(path, "expected a non-negative integer, got " + type_of(v) + " " + v.dump());
+  fail(path, "expected a non-negative integer, got " + shown(v));
 }
 
 std::size_t to_size(const json& v, const std::string& path) {
@@ -101,16 +113,16 @@ int to_int(const json& v, const std::string& path) {
       return static_cast<int>(i);
     }
   }
-  fail(path, "expected an integer, got " + type_of(v) + " " + v.dump());
+  fail(path, "expected an integer, got " + shown(v));
 }
 
 bool to_bool(const json& v, const std::string& path) {
-  if (!v.is_boolean()) fail(path, "expected true or false, got " + type_of(v) + " " + v.dump());
+  if (!v.is_boolean()) fail(path, "expected true or false, got " + shown(v));
   return v.get<bool>();
 }
 
 std::string to_string_value(const json& v, const std::string& path) {
-  if (!v.is_string()) fail(path, "expected a string, got " + type_of(v) + " " + v.dump());
+  if (!v.is_string()) fail(path, "expected a string, got " + shown(v));
   return v.get<std::string>();
 }
 
@@ -199,8 +211,8 @@ std::string diff(const json& a, const json& b, const std::string& path) {
     }
     return "";
   }
-  const std::string ta = a.dump();
-  const std::string tb = b.dump();
+  const std::string ta = text_of(a);
+  const std::string tb = text_of(b);
   if (ta == tb && a.type() == b.type()) return "";
   return path + " (" + ta + " vs " + tb + ")";
 }

@@ -121,7 +121,9 @@ JournalContents parse_journal(std::string_view text, const std::string& source) 
   if (!h.contains("format") || !h["format"].is_number_integer() ||
       h["format"].get<std::int64_t>() != kJournalFormat) {
     throw InputError(at(source, 1) + "journal format " +
-                     (h.contains("format") ? h["format"].dump() : std::string("(missing)")) +
+                     (h.contains("format")
+                          ? h["format"].dump(-1, ' ', false, json::error_handler_t::replace)
+                          : std::string("(missing)")) +
                      "; this sagmill reads format " + std::to_string(kJournalFormat));
   }
   if (!h.contains("config_hash") || !h["config_hash"].is_string()) {
@@ -168,13 +170,14 @@ std::string journal_header_line(const std::string& config_hash) {
             {"format", kJournalFormat},
             {"config_hash", config_hash},
             {"generator", io::provenance_json("sag_sweep", config_hash)}};
-  return h.dump() + "\n";
+  return h.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::string journal_case_line(const CaseResult& result) {
   json j = case_to_json(result);
   j["kind"] = "case";
-  return j.dump() + "\n";
+  // Bytes of the strings (reason, note) that are not UTF-8 become U+FFFD: JSON is UTF-8.
+  return j.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 JournalContents Journal::load(const std::filesystem::path& path) {
