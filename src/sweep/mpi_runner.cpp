@@ -67,7 +67,10 @@ class Coordinator {
         --active_;
         continue;
       }
-      if (!text.empty()) record(case_from_json(nlohmann::json::parse(text)));
+      if (!text.empty()) {
+        record(case_from_json(nlohmann::json::parse(text)));
+        ++summary_.from_other_ranks;
+      }
       const long long assign = take();
       MPI_Send(&assign, 1, MPI_LONG_LONG, st.MPI_SOURCE, kAssign, MPI_COMM_WORLD);
       if (assign < 0) --active_;
@@ -88,8 +91,8 @@ class Coordinator {
   bool stopping_ = false;
 };
 
-RunnerSummary run_rank0(const SweepConfig& config, const std::vector<Case>& cases,
-                        Journal& journal, const RunnerEvents& events, int size) {
+RunnerSummary run_rank0(const SweepConfig& config, const std::vector<Case>& cases, Journal& journal,
+                        const RunnerEvents& events, int size) {
   RunnerSummary s;
   Coordinator co(cases, journal, events, s, size - 1);
   for (;;) {

@@ -15,8 +15,9 @@ RunnerSummary run_cases_mpi(const SweepConfig&, const std::vector<Case>&, Journa
 
 MpiSession::MpiSession(int&, char**&, bool enable) {
   if (enable) {
-    throw InputError("--mpi: this sag_sweep was built without MPI (configure with "
-                     "-DSAGMILL_WITH_MPI=ON and install libopenmpi-dev)");
+    throw InputError(
+        "--mpi: this sag_sweep was built without MPI (configure with "
+        "-DSAGMILL_WITH_MPI=ON and install libopenmpi-dev)");
   }
 }
 

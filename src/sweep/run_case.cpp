@@ -72,13 +72,15 @@ dem::RunProtocol warm_protocol(const dem::RunProtocol& base, double transient_s,
 // protocol (steady-state test, at most max_time_s), the others after a fixed transient.
 class Ladder {
  public:
-  Ladder(const SweepConfig& config, const Case& c, const CaseMonitor& monitor)
-      : config_(config), case_(c), monitor_(monitor) {}
+  Ladder(const SweepConfig& config, const Case& c, const CaseMonitor& monitor, double spinup_s)
+      : config_(config), case_(c), monitor_(monitor), spinup_s_(spinup_s) {}
 
   SpeedPoint measure(double omega, double transient_s, double average_s) {
     if (!run_) {
-      dem::RunProtocol first = config_.protocol;
-      first.average_s = std::min(average_s, first.max_time_s);
+      // The first speed spins the charge up from rest for a fixed time (the steady-state
+      // test rarely passes for these surging light charges; a fixed spin-up makes the cost
+      // of a case predictable).
+      const dem::RunProtocol first = warm_protocol(config_.protocol, spinup_s_, average_s);
       run_ = std::make_unique<dem::MillRun>(case_mill(config_, case_, omega),
                                             case_probes(config_, case_), first);
       run_->fill();
@@ -99,6 +101,7 @@ class Ladder {
   const SweepConfig& config_;
   const Case& case_;
   const CaseMonitor& monitor_;
+  double spinup_s_;
   std::unique_ptr<dem::MillRun> run_;
 };
 
@@ -162,7 +165,7 @@ void run_grid(const SweepConfig& config, const Case& c, const CaseMonitor& monit
 
 void run_ladder(const SweepConfig& config, const Case& c, const CaseMonitor& monitor, CaseResult& r,
                 Tally& tally) {
-  Ladder ladder(config, c, monitor);
+  Ladder ladder(config, c, monitor, config.ladder.spinup_s);
   for (double omega : config.speeds_rad_s)
     r.points.push_back(ladder.measure(omega, config.ladder.transient_s, config.ladder.average_s));
   ladder.tally(tally);
@@ -172,7 +175,7 @@ void run_search(const SweepConfig& config, const Case& c, const CaseMonitor& mon
                 Tally& tally) {
   const SearchSettings& s = config.search;
   const auto& speeds = config.speeds_rad_s;
-  Ladder ladder(config, c, monitor);
+  Ladder ladder(config, c, monitor, s.spinup_s);
   std::map<double, SpeedPoint> measured;
   auto add = [&](const SpeedPoint& p, double omega) {
     auto it = measured.find(omega);

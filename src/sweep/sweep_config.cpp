@@ -149,6 +149,7 @@ SweepConfig read_sweep_config(const fs::path& path, const std::string& strategy_
   }
 
   const auto lad = root.section("ladder");
+  c.ladder.spinup_s = nonneg_double(lad, "spinup_s", c.ladder.spinup_s, {0.0, 1e4});
   c.ladder.transient_s = nonneg_double(lad, "transient_s", c.ladder.transient_s, {0.0, 1e4});
   c.ladder.average_s = lad.get_double("average_s", c.ladder.average_s, {0.0, 1e4, true, false});
 
@@ -156,6 +157,7 @@ SweepConfig read_sweep_config(const fs::path& path, const std::string& strategy_
   auto& s = c.search;
   s.coarse_step_rad_s =
       se.get_double("coarse_step_rad_s", s.coarse_step_rad_s, io::Range::positive());
+  s.spinup_s = se.get_double("spinup_s", s.spinup_s, {0.0, 1e4});
   s.transient_s = se.get_double("transient_s", s.transient_s, {0.0, 1e4});
   s.coarse_average_s =
       se.get_double("coarse_average_s", s.coarse_average_s, {0.0, 1e4, true, false});

@@ -10,6 +10,15 @@ sagmill_add_gtest(test_integration
   SOURCES ${SAGMILL_INTEGRATION_SOURCES}
   DEPS sagmill::io nlohmann_json::nlohmann_json
   LABELS integration)
+# Test inputs of the integration tests, the source tree (scripts), and mpiexec for the MPI
+# sweep test (an MPI build has it: CI builds with SAGMILL_WITH_MPI=ON).
+target_compile_definitions(test_integration PRIVATE
+  SAGMILL_TEST_INTEGRATION_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SAGMILL_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(SAGMILL_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_compile_definitions(test_integration PRIVATE SAGMILL_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 # The apps must be built before their tests run.
 foreach(app sag_theory sag_dem sag_sweep sag_fit sag_control)
   if(TARGET ${app})

@@ -46,6 +46,9 @@ struct ZonePlacement {
 /// The ladder: one fill and one settle per case, then the speeds in order, each after a
 /// discarded transient.
 struct LadderSettings {
+  /// Rotation from rest at the first speed before its averaging: the charge's spin-up
+  /// (a few revolutions), discarded.
+  double spinup_s = 6.0;
   double transient_s = 2.0;  ///< after each change of speed, not averaged
   double average_s = 5.0;    ///< averaged at each speed
 };
@@ -54,6 +57,7 @@ struct LadderSettings {
 /// longer averaging until the optimum's uncertainty meets the target (or the budget ends).
 struct SearchSettings {
   double coarse_step_rad_s = 0.04;  ///< spacing of the bracketing ladder
+  double spinup_s = 6.0;            ///< as LadderSettings::spinup_s
   double transient_s = 2.0;
   double coarse_average_s = 4.0;
   double refine_step_rad_s = 0.01;        ///< spacing of the refinement points

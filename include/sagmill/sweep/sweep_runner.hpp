@@ -41,15 +41,19 @@ struct RunnerEvents {
 };
 
 struct RunnerSummary {
-  std::size_t already_done = 0;  ///< in the journal before this run
-  std::size_t run = 0;           ///< run and recorded now
-  std::size_t failed = 0;        ///< of them, failed
-  bool interrupted = false;      ///< stopped by stop_requested before the end
+  std::size_t already_done = 0;      ///< in the journal before this run
+  std::size_t run = 0;               ///< run and recorded now
+  std::size_t failed = 0;            ///< of them, failed
+  bool interrupted = false;          ///< stopped by stop_requested before the end
+  std::size_t from_other_ranks = 0;  ///< MPI rank 0: of `run`, cases other ranks ran
 };
 
-/// Runs `cases` (those not yet in the journal) one after another.
-RunnerSummary run_cases(const SweepConfig& config, const std::vector<Case>& cases,
-                        Journal& journal, const RunnerEvents& events = {});
+/// Runs `cases` (those not yet in the journal): one after another (jobs = 1), or `jobs`
+/// cases at a time on threads of this process, the OpenMP threads shared out among them
+/// (small charges run faster as several one-thread cases than as one case on all threads;
+/// results are the same bits either way). Events are called under one lock.
+RunnerSummary run_cases(const SweepConfig& config, const std::vector<Case>& cases, Journal& journal,
+                        const RunnerEvents& events = {}, std::size_t jobs = 1);
 
 /// True when this build distributes over MPI (SAGMILL_WITH_MPI).
 bool mpi_built();
