@@ -10,10 +10,8 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libboost-math-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
+  libopenmpi-dev openmpi-bin
 )
-if [[ "${SAGMILL_WITH_MPI:-0}" == "1" ]]; then
-  packages+=(libopenmpi-dev openmpi-bin)
-fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds sagmill with warnings as errors, and runs the whole
 # test suite except the studies labelled 'slow' (run those with: ctest --test-dir
-# build -L slow). The build goes to build/ (override with SAGMILL_BUILD_DIR).
+# build -L slow). The build goes to build/ (override with SAGMILL_BUILD_DIR). MPI is on,
+# so that the MPI sweep is built and tested (mpirun -np 2 against a serial run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 build="${SAGMILL_BUILD_DIR:-build}"
 jobs="${SAGMILL_JOBS:-2}"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSAGMILL_WERROR=ON \
-  -DSAGMILL_BUILD_TESTS=ON -DSAGMILL_BUILD_BENCHMARKS=ON
+  -DSAGMILL_BUILD_TESTS=ON -DSAGMILL_BUILD_BENCHMARKS=ON -DSAGMILL_WITH_MPI=ON
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" -LE slow -j "$jobs" --output-on-failure --timeout 1200
