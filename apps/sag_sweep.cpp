@@ -136,16 +136,20 @@ Measured measure_case(const sw::SweepConfig& c, const sw::Case& k, double second
 }
 
 int cmd_plan(const std::string& config, const std::string& strategy, double measure_s,
-             bool json_out) {
+             std::size_t jobs, bool json_out) {
   const sw::SweepConfig c = sw::read_sweep_config(config, strategy);
   const auto cases = sw::plan_cases(c);
   // Measure the two ends of the grid (smallest and largest charge); interpolate the rest
   // by particle count and time step, which set the cost of a step.
   const sw::Case& small = cases.front();
   const sw::Case& large = cases.back();
+  // Measured as one job of `run --jobs J` runs: on its share of the threads.
+  const int threads = omp_get_max_threads();
+  const int per_job = std::max(1, threads / static_cast<int>(jobs));
+  omp_set_num_threads(per_job);
   std::fprintf(stderr,
-               "sag_sweep plan: measuring %g s of rotation of two cases on %d threads ...\n",
-               measure_s, omp_get_max_threads());
+               "sag_sweep plan: measuring %g s of rotation of two cases on %d thread(s) ...\n",
+               measure_s, per_job);
   const Measured ms = measure_case(c, small, measure_s);
   const Measured ml = measure_case(c, large, measure_s);
   double dem_total = 0.0, core_hours = 0.0, wall_total = 0.0;
@@ -161,12 +165,15 @@ int cmd_plan(const std::string& config, const std::string& strategy, double meas
     const double dt = ms.time_step_s * size_ratio;
     const double particles = static_cast<double>(ms.particles) * static_cast<double>(k.number) /
                              static_cast<double>(small.number);
+    // The rate by particle count, between the two measured charges.
+    const double span = static_cast<double>(ml.particles) - static_cast<double>(ms.particles);
+    const double w = span > 0.0 ? (particles - static_cast<double>(ms.particles)) / span : 0.0;
     const double rate =
-        ms.particle_steps_per_s + frac * (ml.particle_steps_per_s - ms.particle_steps_per_s);
+        ms.particle_steps_per_s + w * (ml.particle_steps_per_s - ms.particle_steps_per_s);
     const double wall = particles * (b.dem_seconds / dt) / rate;
     dem_total += b.dem_seconds;
-    wall_total += wall;
-    core_hours += wall * omp_get_max_threads() / 3600.0;
+    wall_total += wall / static_cast<double>(jobs);  // jobs run side by side
+    core_hours += wall * per_job / 3600.0;
     runs += b.runs;
     speeds += b.speeds;
   }
@@ -181,7 +188,9 @@ int cmd_plan(const std::string& config, const std::string& strategy, double meas
       {"dem_runs", runs},
       {"speed_points", speeds},
       {"dem_seconds", dem_total},
-      {"threads", omp_get_max_threads()},
+      {"threads", threads},
+      {"jobs", jobs},
+      {"threads_per_job", per_job},
       {"estimated_wall_s", wall_total},
       {"estimated_core_hours", core_hours},
       {"measured",
@@ -206,11 +215,12 @@ int cmd_plan(const std::string& config, const std::string& strategy, double meas
   std::printf("DEM runs %zu, speed points %zu, simulated time <= %.0f s (%.1f s per case)\n", runs,
               speeds, dem_total, dem_total / static_cast<double>(cases.size()));
   std::printf(
-      "measured: %zu particles %.3g particle-steps/s (%s), %zu particles %.3g (%s), %d threads\n",
+      "measured: %zu particles %.3g particle-steps/s (%s), %zu particles %.3g (%s), %d "
+      "thread(s) per job\n",
       ms.particles, ms.particle_steps_per_s, small.key().c_str(), ml.particles,
-      ml.particle_steps_per_s, large.key().c_str(), omp_get_max_threads());
-  std::printf("estimate: wall %s on this machine (%d threads), %.2f core-hours\n",
-              hms(wall_total).c_str(), omp_get_max_threads(), core_hours);
+      ml.particle_steps_per_s, large.key().c_str(), per_job);
+  std::printf("estimate: wall %s on this machine (%zu job(s) x %d thread(s)), %.2f core-hours\n",
+              hms(wall_total).c_str(), jobs, per_job, core_hours);
   return 0;
 }
 
@@ -546,6 +556,8 @@ int run(int argc, char** argv) {
   plan_cmd->add_option("--measure-s", measure_s, "simulated seconds of the measured runs")
       ->check(CLI::Range(0.05, 60.0));
   plan_cmd->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  plan_cmd->add_option("--jobs", jobs, "cases at a time, as for run --jobs")
+      ->check(CLI::Range(1, 1024));
   plan_cmd->add_flag("--json", json_out, "JSON output");
 
   auto* run_cmd = app.add_subcommand("run", "run the cases (resumes a folder's journal)");
@@ -588,7 +600,7 @@ int run(int argc, char** argv) {
     return sagmill::app::kBadInput;
   }
   if (threads) omp_set_num_threads(*threads);
-  if (*plan_cmd) return cmd_plan(config, strategy, measure_s, json_out);
+  if (*plan_cmd) return cmd_plan(config, strategy, measure_s, jobs, json_out);
   if (*run_cmd) return cmd_run(config, out, shard, strategy, mpi, jobs, quiet, !no_plots, session);
   if (*status_cmd) return cmd_status(out, json_out);
   if (*merge_cmd) return cmd_merge(dirs, out, !no_plots);

@@ -79,6 +79,7 @@ std::vector<std::string> optimal_speeds_columns() {
           "torque_full_kn_m_err",
           "full_drum_factor",
           "argmax_omega_rad_s",
+          "nz_in_contact_max",
           "speeds_run",
           "points_used",
           "particles",
@@ -104,6 +105,12 @@ std::string optimal_speeds_csv(const std::vector<CaseResult>& results,
     const std::string argmax = o.argmax_index < r->points.size()
                                    ? format_double(r->points[o.argmax_index].omega_rad_s)
                                    : std::string();
+    // The largest share of the zone's particles in contact at any speed: ~0 when the zone
+    // holds falling particles only, large when it cuts into the bed (docs/sweep.md).
+    double in_contact = 0.0;
+    for (const auto& p : r->points) {
+      if (p.nz.mean > 0.0) in_contact = std::max(in_contact, 1.0 - p.nz_free.mean / p.nz.mean);
+    }
     w.row(std::vector<std::string>{count(r->c.index),
                                    format_double(r->c.size_mm),
                                    count(r->c.number),
@@ -125,6 +132,7 @@ std::string optimal_speeds_csv(const std::vector<CaseResult>& results,
                                    cell(t_kn_m_err * f),
                                    format_double(f),
                                    argmax,
+                                   r->points.empty() ? std::string() : format_double(in_contact),
                                    count(r->points.size()),
                                    ok ? count(o.points_used) : std::string(),
                                    count(r->particles),

@@ -109,6 +109,17 @@ TEST(Tables, OptimalSpeedsColumnsAndValues) {
   // The failed case's two-line reason stays in one row (the reader is line based).
   EXPECT_EQ(t.rows[7][col("reason")], "unstable step, at t = 3.2 s particle 17 left the drum");
   EXPECT_EQ(t.number(4, col("argmax_omega_rad_s")), results[4].points.back().omega_rad_s);
+  // The largest share of the zone's count in contact, over the case's speeds.
+  for (std::size_t i = 0; i < 9; ++i) {
+    double expected = 0.0;
+    for (const auto& p : results[i].points)
+      if (p.nz.mean > 0.0) expected = std::max(expected, 1.0 - p.nz_free.mean / p.nz.mean);
+    if (results[i].points.empty()) {
+      EXPECT_EQ(t.rows[i][col("nz_in_contact_max")], "");
+    } else {
+      EXPECT_EQ(t.number(i, col("nz_in_contact_max")), expected) << i;
+    }
+  }
 }
 
 TEST(Tables, NzCurvesOneRowPerSpeedWithAllBins) {
