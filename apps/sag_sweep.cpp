@@ -244,8 +244,10 @@ nlohmann::json plan_json(const sw::SweepConfig& c, const std::vector<sw::Case>& 
           {"cases", keys}};
 }
 
-/// Refuses an output folder of another sweep before anything is written.
-void check_out_dir(const fs::path& out, const std::string& hash) {
+/// Refuses an output folder of another sweep (or of another shard of this one) before
+/// anything is written.
+void check_out_dir(const fs::path& out, const std::string& hash,
+                   const nlohmann::json* shard = nullptr) {
   if (out.empty()) throw InputError("--out: an output folder is required");
   if (fs::exists(out) && !fs::is_directory(out)) {
     throw InputError("--out " + out.string() + ": exists and is not a folder");
@@ -260,6 +262,12 @@ void check_out_dir(const fs::path& out, const std::string& hash) {
       throw InputError("--out " + out.string() + " holds a sweep of another config (" +
                        j["config_hash"].get<std::string>() + ", this one is " + hash +
                        "); choose another folder or delete it");
+    }
+    if (shard && j.contains("shard") && j["shard"] != *shard) {
+      throw InputError("--out " + out.string() + " holds shard " +
+                       (j["shard"].is_null() ? std::string("(none: the whole sweep)")
+                                             : j["shard"].get<std::string>()) +
+                       " of this sweep; give each shard its own folder");
     }
   }
 }
@@ -337,7 +345,10 @@ int cmd_run(const std::string& config, const std::string& out_arg,
   const auto cases = shard ? sw::select_shard(all, *shard) : all;
   const fs::path out(out_arg);
   const bool root = session.rank() == 0;
-  if (root) check_out_dir(out, c.config_hash);
+  if (root) {
+    const nlohmann::json this_shard = shard ? nlohmann::json(shard->str()) : nlohmann::json();
+    check_out_dir(out, c.config_hash, &this_shard);
+  }
   quiet = quiet || !isatty(fileno(stderr)) || !root;
   catch_signals();
 

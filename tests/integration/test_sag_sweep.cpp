@@ -179,6 +179,11 @@ TEST(SagSweep, MergeRefusesShardsOfAnotherConfig) {
   EXPECT_EQ(m.exit_code, 2);
   EXPECT_NE(m.err.find("config"), std::string::npos) << m.err;
   EXPECT_FALSE(fs::exists(dir / "m"));
+  // Nor may another shard of the same sweep write into a shard's folder.
+  const auto d = run_command(sweep("run " + kSmall + " --shard 1/4 --out " + (dir / "a").string() +
+                                   " --threads 1 --no-plots"));
+  EXPECT_EQ(d.exit_code, 2);
+  EXPECT_NE(d.err.find("holds shard 2/4"), std::string::npos) << d.err;
   // Nor may a run continue in a folder of another config.
   const auto c = run_command(sweep("run " + cfg.string() + " --shard 2/4 --out " +
                                    (dir / "a").string() + " --threads 1 --no-plots"));
