@@ -235,6 +235,35 @@ TEST(SagSweep, TwoMpiRanksGiveTheSameTablesAsASerialRun) {
 }
 #endif
 
+// A case that cannot run (a charge that does not fit the drum) is recorded as failed with its
+// reason, the others run, and status lists it.
+TEST(SagSweep, AFailedCaseIsRecordedWithItsReasonAndTheSweepGoesOn) {
+  TempDir dir;
+  std::string text = read(kSmall);
+  text.replace(text.find("values = [200, 260]"), 19, "values = [200, 90000]");
+  text.replace(text.find("values = [36.0, 40.0]"), 21, "values = [40.0]");
+  text.replace(text.find("\"sweep-small-dem.toml\""), 22, "\"" + kData + "/sweep-small-dem.toml\"");
+  const fs::path cfg = dir / "fails.toml";
+  sagmill::io::write_file_atomically(cfg, text);
+  const fs::path out = dir / "out";
+  const auto r = run_command(
+      sweep("run " + cfg.string() + " --out " + out.string() + " --threads 1 --no-plots"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 failed"), std::string::npos) << r.out;
+  const std::string table = read(out / "optimal_speeds.csv");
+  EXPECT_NE(table.find(",90000,"), std::string::npos);
+  EXPECT_NE(table.find("failed"), std::string::npos);
+  const auto st = run_command(sweep("status " + out.string() + " --json"));
+  ASSERT_EQ(st.exit_code, 0) << st.err;
+  const auto j = nlohmann::json::parse(st.out);
+  EXPECT_EQ(j["totals"]["failed"], 1);
+  ASSERT_EQ(j["failed"].size(), 1u);
+  EXPECT_EQ(j["failed"][0]["case"], "size_mm=40,number=90000");
+  EXPECT_NE(j["failed"][0]["reason"].get<std::string>().find("fit"), std::string::npos)
+      << j["failed"][0]["reason"];
+  EXPECT_EQ(j["totals"]["recorded"], 2);
+}
+
 // --- bad input ------------------------------------------------------------------------------
 
 struct BadCase {
