@@ -41,9 +41,9 @@ for name in ["grid", "ladder", "search", "search-avg20", "search-avg80"]:
         rows.append((name, j["status"], len(j["points"]), j["dem_seconds"], j["wall_s"],
                      o["omega_rad_s"], o["omega_err_rad_s"], o["nz_max"], o["nz_max_err"]))
 grid_dem = rows[0][3]
-print("%-13s %-6s %6s %10s %8s %9s %8s %12s %8s" % ("strategy", "status", "speeds", "DEM-s",
-      "wall s", "optimum", "+-", "NZ max", "grid/it"))
-for r in rows:
-    print("%-13s %-6s %6d %10.1f %8.0f %9.4f %8.4f %6.1f +- %4.1f %8.1f" % (r[0], r[1], r[2], r[3],
-          r[4], r[5], r[6], r[7], r[8], grid_dem / r[3]))
+print("%-13s %-6s %6s %10s %8s %10s %9s %8s %12s %8s" % ("strategy", "status", "speeds",
+      "DEM-s", "wall s", "core-h", "optimum", "+-", "NZ max", "grid/it"))
+for r in rows:  # one thread per case: core-hours = wall / 3600
+    print("%-13s %-6s %6d %10.1f %8.0f %10.4f %9.4f %8.4f %6.1f +- %4.1f %8.1f" % (r[0], r[1],
+          r[2], r[3], r[4], r[4] / 3600.0, r[5], r[6], r[7], r[8], grid_dem / r[3]))
 PY
