@@ -477,23 +477,9 @@ class Run {
   }
 
   void plot() const {
-    fs::path script = std::getenv("SAGMILL_PLOT_DEM")
-                          ? fs::path(std::getenv("SAGMILL_PLOT_DEM"))
-                          : fs::path(SAGMILL_SOURCE_DIR) / "scripts" / "plot_dem.py";
-    if (!fs::exists(script)) {
-      std::fprintf(stderr, "sag_dem: warning: %s not found, no PNG snapshot\n",
-                   script.string().c_str());
-      return;
-    }
-    const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + out_.string() +
-                            "' > /dev/null 2> '" + (out_ / "plot_dem.log").string() + "'";
-    if (std::system(cmd.c_str()) != 0) {
-      std::fprintf(stderr, "sag_dem: warning: %s failed (see %s), no PNG snapshot\n",
-                   script.string().c_str(), (out_ / "plot_dem.log").string().c_str());
-    } else {
-      std::error_code ec;
-      fs::remove(out_ / "plot_dem.log", ec);
-    }
+    sagmill::app::run_plot_script(
+        kTool, (fs::path(SAGMILL_SOURCE_DIR) / "scripts" / "plot_dem.py").string(),
+        "SAGMILL_PLOT_DEM", out_.string(), "PNG snapshot");
   }
 
   static void print_summary(const nlohmann::json& j) {

@@ -273,22 +273,9 @@ void check_out_dir(const fs::path& out, const std::string& hash,
 }
 
 void plot(const fs::path& out) {
-  const fs::path script = std::getenv("SAGMILL_PLOT_SWEEP")
-                              ? fs::path(std::getenv("SAGMILL_PLOT_SWEEP"))
-                              : fs::path(SAGMILL_SOURCE_DIR) / "scripts" / "plot_sweep.py";
-  if (!fs::exists(script)) {
-    std::fprintf(stderr, "sag_sweep: warning: %s not found, no plots\n", script.string().c_str());
-    return;
-  }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + out.string() +
-                          "' > /dev/null 2> '" + (out / "plot_sweep.log").string() + "'";
-  if (std::system(cmd.c_str()) != 0) {
-    std::fprintf(stderr, "sag_sweep: warning: %s failed (see %s), no plots\n",
-                 script.string().c_str(), (out / "plot_sweep.log").string().c_str());
-  } else {
-    std::error_code ec;
-    fs::remove(out / "plot_sweep.log", ec);
-  }
+  sagmill::app::run_plot_script(
+      kTool, (fs::path(SAGMILL_SOURCE_DIR) / "scripts" / "plot_sweep.py").string(),
+      "SAGMILL_PLOT_SWEEP", out.string(), "Fig. 6/7 plots");
 }
 
 /// Totals over recorded cases (DEM seconds, wall, core-hours, statuses).

@@ -11,20 +11,6 @@ namespace {
 
 using nlohmann::json;
 
-// The optimum status names of to_string(OptimumStatus) (optimum.hpp); kept here so this
-// file does not depend on the optimum implementation.
-const char* optimum_status_name(OptimumStatus s) {
-  switch (s) {
-    case OptimumStatus::ok:
-      return "ok";
-    case OptimumStatus::edge:
-      return "edge";
-    case OptimumStatus::failed:
-      return "failed";
-  }
-  return "failed";
-}
-
 json number(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -251,7 +237,7 @@ nlohmann::json case_to_json(const CaseResult& r) {
           {"strategy", r.strategy},
           {"points", std::move(points)},
           {"optimum",
-           {{"status", optimum_status_name(o.status)},
+           {{"status", to_string(o.status)},
             {"omega_rad_s", number(o.omega_rad_s)},
             {"omega_err_rad_s", number(o.omega_err_rad_s)},
             {"nz_max", number(o.nz_max)},

@@ -87,7 +87,9 @@ TEST(SagSweep, TheReferenceRunRecordsEveryCaseWithItsCurve) {
   const auto j = nlohmann::json::parse(read(ref / "sweep.json"));
   EXPECT_EQ(j["totals"]["recorded"], 4);
   EXPECT_EQ(j["totals"]["left"], 0);
-  EXPECT_GT(j["totals"]["dem_seconds"].get<double>(), 4 * (1.2 + 4 * 0.6) - 1e-9);
+  // Per case at least the spin-up and average of the first speed and the transient and
+  // average of the other four (the fill comes on top).
+  EXPECT_GT(j["totals"]["dem_seconds"].get<double>(), 4 * (0.8 + 0.4 + 4 * 0.6) - 1e-9);
   EXPECT_EQ(j["generator"]["tool"], "sag_sweep");
 }
 

@@ -71,17 +71,17 @@ void MillRun::init_probes() {
   series_ = ProbeAccumulator(static_cast<std::size_t>(probes_.zone.bins));
   window_ = ProbeAccumulator(static_cast<std::size_t>(probes_.zone.bins));
   spectra_ = ImpactSpectra(probes_);
-  auto st = protocol_.steady;
-  st.absolute_floor = std::max(st.absolute_floor,
-                               protocol_.steady_floor_per_kg * mill_->fill_report().charge_mass_kg);
-  detector_ = std::make_unique<SteadyStateDetector>(
-      st, std::vector<std::string>{"kinetic_energy_j", "power_w"});
+  reset_detector();
   schedule_end_s_ = spec_.speed.times().back();
 }
 
 void MillRun::fill() {
   mill_->fill();
-  // The steady-state floor scales with the charge mass, known only now.
+  reset_detector();
+}
+
+void MillRun::reset_detector() {
+  // The floor scales with the charge mass (known after the fill or the restore).
   auto st = protocol_.steady;
   st.absolute_floor = std::max(st.absolute_floor,
                                protocol_.steady_floor_per_kg * mill_->fill_report().charge_mass_kg);
@@ -143,11 +143,7 @@ void MillRun::restart_at(double omega_rad_s, const RunProtocol& protocol) {
   schedule_end_s_ = protocol_start_s_;
   window_ = ProbeAccumulator(static_cast<std::size_t>(probes_.zone.bins));
   spectra_ = ImpactSpectra(probes_);
-  auto st = protocol_.steady;
-  st.absolute_floor = std::max(st.absolute_floor,
-                               protocol_.steady_floor_per_kg * mill_->fill_report().charge_mass_kg);
-  detector_ = std::make_unique<SteadyStateDetector>(
-      st, std::vector<std::string>{"kinetic_energy_j", "power_w"});
+  reset_detector();
   averaging_ = steady_ = done_ = false;
   steady_since_s_ = average_start_s_ = 0.0;
 }
@@ -369,11 +365,7 @@ void MillRun::restore(const io::CheckpointFile& f, const std::string& prefix) {
   if (protocol_start_s_ > 0.0) schedule_end_s_ = protocol_start_s_;
   // The detector's floor needs the charge mass (restored with the fill report), and the
   // detector is a function of the samples: feed it those of the current protocol again.
-  auto st = protocol_.steady;
-  st.absolute_floor = std::max(st.absolute_floor,
-                               protocol_.steady_floor_per_kg * mill_->fill_report().charge_mass_kg);
-  detector_ = std::make_unique<SteadyStateDetector>(
-      st, std::vector<std::string>{"kinetic_energy_j", "power_w"});
+  reset_detector();
   const auto t = series_.column("t_s");
   const auto ke = series_.column("kinetic_energy_j");
   const auto pw = series_.column("power_w");

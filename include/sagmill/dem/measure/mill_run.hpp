@@ -131,6 +131,7 @@ class MillRun {
 
  private:
   void init_probes();
+  void reset_detector();
   void feed_detector(double t, double ke, double power);
   DrumState drum_state() const;
   /// The window the statistics come from (the averaging window, or for an interrupted
