@@ -48,3 +48,4 @@ if(SAGMILL_BUILD_TESTS)
 endif()
 
 include(SagmillPackaging)
+include(SagmillDocs)

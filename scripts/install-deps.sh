@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs, from Debian 12's packages only, everything sagmill needs to build, test,
 # benchmark and plot. Idempotent: packages already present are left as they are.
-# Run as root (or with sudo).
+# Run as root (or with sudo). Optional extras (the API documentation's doxygen) are
+# installed when the package archive has them; without them everything else still works.
 set -euo pipefail
 
 packages=(
@@ -12,20 +13,33 @@ packages=(
   python3 python3-matplotlib python3-numpy
   libopenmpi-dev openmpi-bin
 )
+optional=(doxygen)
+
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 
 missing=()
 for p in "${packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
+  if ! installed "$p"; then missing+=("$p"); fi
 done
-if ((${#missing[@]} == 0)); then
-  echo "install-deps: all ${#packages[@]} packages already installed"
+missing_optional=()
+for p in "${optional[@]}"; do
+  if ! installed "$p"; then missing_optional+=("$p"); fi
+done
+if ((${#missing[@]} == 0 && ${#missing_optional[@]} == 0)); then
+  echo "install-deps: all ${#packages[@]} packages (and ${#optional[@]} optional) already installed"
   exit 0
 fi
 
 SUDO=""
 if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
-echo "install-deps: installing ${missing[*]}"
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# Only optional packages missing: an unreachable archive is not an error.
+$SUDO apt-get update -qq || ((${#missing[@]} == 0))
+if ((${#missing[@]} > 0)); then
+  echo "install-deps: installing ${missing[*]}"
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+if ((${#missing_optional[@]} > 0)); then
+  echo "install-deps: installing optional ${missing_optional[*]}"
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends \
+    "${missing_optional[@]}" || echo "install-deps: optional ${missing_optional[*]} not installed (no API docs)"
+fi

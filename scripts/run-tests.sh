@@ -2,7 +2,8 @@
 # Installs the dependencies, builds sagmill with warnings as errors, and runs the whole
 # test suite except the studies labelled 'slow' (run those with: ctest --test-dir
 # build -L slow). The build goes to build/ (override with SAGMILL_BUILD_DIR). MPI is on,
-# so that the MPI sweep is built and tested (mpirun -np 2 against a serial run).
+# so that the MPI sweep is built and tested (mpirun -np 2 against a serial run). With
+# doxygen installed, the API documentation is built too and must have no warnings.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -12,3 +13,12 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSAGMILL_WERROR=ON \
   -DSAGMILL_BUILD_TESTS=ON -DSAGMILL_BUILD_BENCHMARKS=ON -DSAGMILL_WITH_MPI=ON
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" -LE slow -j "$jobs" --output-on-failure --timeout 1200
+if command -v doxygen >/dev/null 2>&1; then
+  cmake --build "$build" --target docs
+  warnings="$build/docs/doxygen-warnings.log"
+  if [[ -s "$warnings" ]]; then
+    echo "run-tests: Doxygen warnings ($warnings):" >&2
+    cat "$warnings" >&2
+    exit 1
+  fi
+fi
