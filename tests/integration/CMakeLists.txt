@@ -33,3 +33,22 @@ add_test(NAME consumer_project
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-test
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(consumer_project PROPERTIES LABELS integration TIMEOUT 900)
+
+# examples/consumer, the documented example of the library (DEM run, response surface,
+# control scenario), built and run against a fresh install the same way. Each regex is
+# one stage's result line. It is documentation, so it compiles without a warning too.
+set(_example_expect
+  "DEM: NZ [0-9.]+ [+]- [0-9.]+ particles, power -?[0-9.]+ [+]- [0-9.]+ W"
+  "RSM: R.2 0[.]9[0-9]+"
+  "control: improved +settling time [0-9.]+ s, overshoot -?[0-9.]+ %")
+list(JOIN _example_expect "$<SEMICOLON>" _example_expect)
+add_test(NAME example_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DSAGMILL_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/example-consumer-test
+    -DEXECUTABLE=sagmill_example
+    "-DCXX_FLAGS=-Wall -Wextra -Wpedantic -Werror"
+    "-DEXPECT=${_example_expect}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(example_consumer PROPERTIES LABELS integration TIMEOUT 900)
