@@ -20,6 +20,10 @@ struct ConfigState {
   toml::table table;
   // For every table path: the keys some getter asked for (present or not).
   std::map<std::string, std::set<std::string>> asked;
+  // Schema recording (see Config::record_schema); entries in the order asked, merged on
+  // demand, since the few hundred reads of a config are not worth merging eagerly.
+  bool recording = false;
+  std::vector<SchemaEntry> schema;
 };
 
 namespace {
@@ -70,7 +74,81 @@ std::string type_name(const toml::node& node) {
   }
 }
 
+thread_local SchemaCapture* active_capture = nullptr;
+
+// "material[3].name" -> "material[].name": the schema describes every table of an array.
+std::string schema_path(const std::string& path) {
+  std::string out;
+  out.reserve(path.size());
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    out += path[i];
+    if (path[i] == '[') {
+      while (i + 1 < path.size() && path[i + 1] != ']')
+        ++i;
+    }
+  }
+  return out;
+}
+
+void add_unique(std::vector<std::string>& into, const std::string& value) {
+  if (!value.empty() && std::find(into.begin(), into.end(), value) == into.end())
+    into.push_back(value);
+}
+
+std::string format_int(std::int64_t v) {
+  if (v == std::numeric_limits<std::int64_t>::min()) return "-inf";
+  if (v == std::numeric_limits<std::int64_t>::max()) return "inf";
+  return std::to_string(v);
+}
+
+std::string describe_int_range(std::int64_t min, std::int64_t max) {
+  const bool lo = min != std::numeric_limits<std::int64_t>::min();
+  const bool hi = max != std::numeric_limits<std::int64_t>::max();
+  if (!lo && !hi) return "";
+  if (lo && !hi) return ">= " + format_int(min);
+  if (!lo && hi) return "<= " + format_int(max);
+  return "[" + format_int(min) + ", " + format_int(max) + "]";
+}
+
 }  // namespace
+
+std::string_view value_type_name(ValueType type) {
+  switch (type) {
+    case ValueType::number:
+      return "number";
+    case ValueType::integer:
+      return "integer";
+    case ValueType::boolean:
+      return "boolean";
+    case ValueType::string:
+      return "string";
+    case ValueType::number_array:
+      return "array of numbers";
+    case ValueType::table:
+      return "table";
+    case ValueType::table_array:
+      return "array of tables";
+  }
+  return "?";
+}
+
+void merge_schema(std::vector<SchemaEntry>& into, const std::vector<SchemaEntry>& from) {
+  const auto less = [](const SchemaEntry& a, const SchemaEntry& b) {
+    return a.key != b.key ? a.key < b.key : a.type < b.type;
+  };
+  for (const SchemaEntry& e : from) {
+    auto it = std::lower_bound(into.begin(), into.end(), e, less);
+    if (it == into.end() || it->key != e.key || it->type != e.type) {
+      it = into.insert(it, SchemaEntry{e.key, e.type, {}, {}, false, false});
+    }
+    for (const auto& d : e.defaults)
+      add_unique(it->defaults, d);
+    for (const auto& a : e.allowed)
+      add_unique(it->allowed, a);
+    it->required = it->required || e.required;
+    it->optional = it->optional || e.optional;
+  }
+}
 
 bool Range::contains(double v) const {
   if (!std::isfinite(v)) return false;
@@ -125,12 +203,30 @@ void ConfigSection::note(std::string_view key) const {
   state_->asked[path_].insert(std::string(key));
 }
 
+void ConfigSection::record(std::string_view key, ValueType type, std::string fallback,
+                           std::string allowed, bool required) const {
+  if (!state_->recording) return;
+  SchemaEntry e;
+  e.key = schema_path(full_key(key));
+  e.type = type;
+  if (!required) add_unique(e.defaults, fallback);
+  add_unique(e.allowed, allowed);
+  e.required = required;
+  e.optional = !required;
+  state_->schema.push_back(std::move(e));
+}
+
 bool ConfigSection::has(std::string_view key) const {
   note(key);
   return table_ && table_->contains(key);
 }
 
 double ConfigSection::get_double(std::string_view key, double fallback, Range range) const {
+  record(key, ValueType::number, format_double(fallback), range.describe(), false);
+  return read_double(key, fallback, range);
+}
+
+double ConfigSection::read_double(std::string_view key, double fallback, Range range) const {
   note(key);
   const toml::node* node = table_ ? table_->get(key) : nullptr;
   double value = fallback;
@@ -152,12 +248,14 @@ double ConfigSection::get_double(std::string_view key, double fallback, Range ra
 }
 
 double ConfigSection::require_double(std::string_view key, Range range) const {
+  record(key, ValueType::number, "", range.describe(), true);
   if (!has(key)) throw InputError(where(key) + ": required key is missing");
-  return get_double(key, 0.0, range);
+  return read_double(key, 0.0, range);
 }
 
 std::int64_t ConfigSection::get_int(std::string_view key, std::int64_t fallback, std::int64_t min,
                                     std::int64_t max) const {
+  record(key, ValueType::integer, format_int(fallback), describe_int_range(min, max), false);
   note(key);
   const toml::node* node = table_ ? table_->get(key) : nullptr;
   std::int64_t value = fallback;
@@ -178,6 +276,7 @@ std::int64_t ConfigSection::get_int(std::string_view key, std::int64_t fallback,
 }
 
 bool ConfigSection::get_bool(std::string_view key, bool fallback) const {
+  record(key, ValueType::boolean, fallback ? "true" : "false", "", false);
   note(key);
   const toml::node* node = table_ ? table_->get(key) : nullptr;
   if (!node) return fallback;
@@ -186,8 +285,32 @@ bool ConfigSection::get_bool(std::string_view key, bool fallback) const {
                    describe_node(*node) + ")");
 }
 
+namespace {
+std::string quoted_list(const std::vector<std::string>& allowed) {
+  std::string list;
+  for (const auto& a : allowed)
+    list += (list.empty() ? "\"" : ", \"") + a + "\"";
+  return list;
+}
+}  // namespace
+
+std::string ConfigSection::require_string(std::string_view key,
+                                          const std::vector<std::string>& allowed) const {
+  record(key, ValueType::string, "", quoted_list(allowed), true);
+  if (!has(key)) throw InputError(where(key) + ": required key is missing");
+  return read_string(key, "", allowed);
+}
+
 std::string ConfigSection::get_string(std::string_view key, std::string fallback,
                                       const std::vector<std::string>& allowed) const {
+  if (state_->recording) {
+    record(key, ValueType::string, "\"" + fallback + "\"", quoted_list(allowed), false);
+  }
+  return read_string(key, std::move(fallback), allowed);
+}
+
+std::string ConfigSection::read_string(std::string_view key, std::string fallback,
+                                       const std::vector<std::string>& allowed) const {
   note(key);
   const toml::node* node = table_ ? table_->get(key) : nullptr;
   std::string value = std::move(fallback);
@@ -214,6 +337,12 @@ std::string ConfigSection::get_string(std::string_view key, std::string fallback
 std::vector<double> ConfigSection::get_double_array(std::string_view key,
                                                     std::vector<double> fallback,
                                                     Range range) const {
+  if (state_->recording) {
+    std::string list;
+    for (double v : fallback)
+      list += (list.empty() ? "" : ", ") + format_double(v);
+    record(key, ValueType::number_array, "[" + list + "]", "each " + range.describe(), false);
+  }
   note(key);
   const toml::node* node = table_ ? table_->get(key) : nullptr;
   std::vector<double> values = std::move(fallback);
@@ -245,6 +374,7 @@ std::vector<double> ConfigSection::get_double_array(std::string_view key,
 }
 
 ConfigSection ConfigSection::section(std::string_view key) const {
+  record(key, ValueType::table, "", "", false);
   note(key);
   const toml::node* node = table_ ? table_->get(key) : nullptr;
   if (node && !node->is_table()) {
@@ -255,6 +385,7 @@ ConfigSection ConfigSection::section(std::string_view key) const {
 }
 
 std::vector<ConfigSection> ConfigSection::section_array(std::string_view key) const {
+  record(key, ValueType::table_array, "", "", false);
   note(key);
   std::vector<ConfigSection> out;
   const toml::node* node = table_ ? table_->get(key) : nullptr;
@@ -279,6 +410,10 @@ Config Config::parse(std::string_view text, std::string source) {
   cfg.state_ = std::make_shared<ConfigState>();
   cfg.state_->source = std::move(source);
   cfg.state_->text = std::string(text);
+  if (active_capture) {
+    cfg.state_->recording = true;
+    active_capture->states_.push_back(cfg.state_);
+  }
   try {
     cfg.state_->table = toml::parse(cfg.state_->text, cfg.state_->source);
   } catch (const toml::parse_error& e) {
@@ -336,6 +471,41 @@ void check_table(const ConfigState& state, const toml::table& table, const std::
 
 void Config::reject_unknown_keys() const {
   check_table(*state_, state_->table, "");
+}
+
+void Config::record_schema() const {
+  state_->recording = true;
+}
+
+std::vector<SchemaEntry> Config::schema() const {
+  std::vector<SchemaEntry> out;
+  merge_schema(out, state_->schema);
+  return out;
+}
+
+SchemaCapture::SchemaCapture() : outer_(active_capture) {
+  active_capture = this;
+}
+
+SchemaCapture::~SchemaCapture() {
+  active_capture = outer_;
+}
+
+std::vector<SchemaCapture::Captured> SchemaCapture::configs() const {
+  std::map<std::string, std::vector<SchemaEntry>> by_source;
+  for (const auto& st : states_)
+    merge_schema(by_source[st->source], st->schema);
+  std::vector<Captured> out;
+  for (auto& [source, schema] : by_source)
+    out.push_back({source, std::move(schema)});
+  return out;
+}
+
+std::vector<SchemaEntry> SchemaCapture::schema_of(const std::string& source) const {
+  std::vector<SchemaEntry> out;
+  for (const auto& st : states_)
+    if (st->source == source) merge_schema(out, st->schema);
+  return out;
 }
 
 }  // namespace sagmill::io

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <string>
 
@@ -92,6 +93,73 @@ TEST(Config, MissingRequiredKey) {
 TEST(Config, NearestWordNeedsPlausibleTypo) {
   EXPECT_EQ(sagmill::io::nearest_word("speeed", {"speed", "size"}).value_or(""), "speed");
   EXPECT_FALSE(sagmill::io::nearest_word("completely_else", {"speed", "size"}).has_value());
+}
+
+TEST(ConfigSchema, OffByDefault) {
+  const auto cfg = Config::parse("x = 1.0\n", "t.toml");
+  (void)cfg.root().get_double("x", 2.0);
+  EXPECT_TRUE(cfg.schema().empty());
+}
+
+TEST(ConfigSchema, RecordsTypeDefaultRangeAndRequired) {
+  const auto cfg = Config::parse("[[tube]]\nlength_m = 2.0\n[[tube]]\n", "t.toml");
+  cfg.record_schema();
+  const auto root = cfg.root();
+  const auto drum = root.section("drum");
+  (void)drum.get_double("diameter_m", 6.0, Range::positive());
+  (void)drum.get_int("lifters", 24, 0, 100);
+  (void)drum.get_bool("periodic", false);
+  (void)drum.get_string("wall", "mesh", {"mesh", "cylinder"});
+  (void)drum.get_double_array("g_m_s2", {0.0, -9.81});
+  for (const auto& t : root.section_array("tube"))
+    (void)t.get_double("length_m", 1.0);
+  EXPECT_THROW((void)root.require_double("radius_m", Range::non_negative()), InputError);
+
+  const auto schema = cfg.schema();
+  std::vector<std::string> keys;
+  for (const auto& e : schema)
+    keys.push_back(e.key);
+  // Sorted; both tables of the array merge into one "tube[]" entry.
+  EXPECT_EQ(keys, (std::vector<std::string>{"drum", "drum.diameter_m", "drum.g_m_s2",
+                                            "drum.lifters", "drum.periodic", "drum.wall",
+                                            "radius_m", "tube", "tube[].length_m"}));
+  const auto find = [&](const std::string& k) {
+    return *std::find_if(schema.begin(), schema.end(), [&](const auto& e) { return e.key == k; });
+  };
+  using sagmill::io::ValueType;
+  EXPECT_EQ(find("drum.diameter_m").type, ValueType::number);
+  EXPECT_EQ(find("drum.diameter_m").defaults, std::vector<std::string>{"6"});
+  EXPECT_EQ(find("drum.diameter_m").allowed, std::vector<std::string>{"> 0"});
+  EXPECT_EQ(find("drum.lifters").allowed, std::vector<std::string>{"[0, 100]"});
+  EXPECT_EQ(find("drum.periodic").defaults, std::vector<std::string>{"false"});
+  EXPECT_EQ(find("drum.wall").allowed, std::vector<std::string>{"\"mesh\", \"cylinder\""});
+  EXPECT_EQ(find("drum.g_m_s2").type, ValueType::number_array);
+  EXPECT_EQ(find("tube").type, ValueType::table_array);
+  EXPECT_TRUE(find("radius_m").required);
+  EXPECT_FALSE(find("radius_m").optional);
+  EXPECT_TRUE(find("radius_m").defaults.empty());
+  EXPECT_FALSE(find("drum.lifters").required);
+}
+
+TEST(ConfigSchema, CaptureCollectsConfigsParsedInScopeAndMerges) {
+  sagmill::io::SchemaCapture capture;
+  for (const char* mode : {"a", "b"}) {
+    const auto cfg = Config::parse(std::string("mode = \"") + mode + "\"\n", "m.toml");
+    const auto root = cfg.root();
+    if (root.get_string("mode", "a") == "a") {
+      (void)root.get_double("w", 1.0);
+    } else {
+      (void)root.require_double("w");
+      (void)root.get_double("t", 0.5);
+    }
+  }
+  const auto schema = capture.schema_of("m.toml");
+  ASSERT_EQ(schema.size(), 3u);
+  EXPECT_EQ(schema[2].key, "w");
+  EXPECT_TRUE(schema[2].required);  // in mode b
+  EXPECT_TRUE(schema[2].optional);  // in mode a
+  EXPECT_EQ(schema[2].defaults, std::vector<std::string>{"1"});
+  EXPECT_EQ(capture.configs().size(), 1u);
 }
 
 }  // namespace
