@@ -28,6 +28,7 @@
 #include "sagmill/dem/measure/mill_run.hpp"
 #include "sagmill/dem/mesh_io.hpp"
 #include "sagmill/dem/mill.hpp"
+#include "sagmill/dem/output_settings.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/config.hpp"
@@ -54,13 +55,7 @@ extern "C" void on_signal(int s) {
 
 // --- configuration ----------------------------------------------------------------------------
 
-/// What the app writes beside the protocol's results.
-struct OutputSettings {
-  bool vtk = true;
-  double vtk_interval_s = 1.0;  ///< 0: only the final frame
-  bool png = true;
-  double checkpoint_interval_s = 0.0;  ///< simulated seconds; 0: only on SIGINT/SIGTERM
-};
+using dem::OutputSettings;
 
 struct Overrides {
   std::optional<double> speed;       ///< --speed
@@ -81,17 +76,6 @@ struct Setup {
   OutputSettings output;
 };
 
-OutputSettings read_output_settings(const io::ConfigSection& root) {
-  OutputSettings r;
-  const auto out = root.section("output");
-  r.vtk = out.get_bool("vtk", r.vtk);
-  r.vtk_interval_s = out.get_double("vtk_interval_s", r.vtk_interval_s, {0.0, 1e6});
-  r.png = out.get_bool("png", r.png);
-  r.checkpoint_interval_s =
-      out.get_double("checkpoint_interval_s", r.checkpoint_interval_s, {0.0, 1e6});
-  return r;
-}
-
 // Everything is read and checked here, before any work or output.
 Setup load_setup(const std::string& source, const std::string& text, const fs::path& base_dir,
                  const Overrides& ov) {
@@ -106,7 +90,7 @@ Setup load_setup(const std::string& source, const std::string& text, const fs::p
   s.mill = dem::read_mill_spec(root, base_dir);
   s.probes = dem::ProbeSettings::from_config(root.section("probes"));
   s.protocol = dem::RunProtocol::from_config(root);
-  s.output = read_output_settings(root);
+  s.output = dem::read_output_settings(root);
   cfg.reject_unknown_keys();
   s.overrides = ov;
   if (ov.max_time_s) {

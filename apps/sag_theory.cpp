@@ -12,6 +12,7 @@
 #include "app_common.hpp"
 #include "sagmill/analytic/ball_trajectory.hpp"
 #include "sagmill/analytic/critical_speed.hpp"
+#include "sagmill/analytic/theory_config.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/data_path.hpp"
 #include "sagmill/io/error.hpp"
@@ -112,28 +113,19 @@ int run(int argc, char** argv) {
                                                       ? sagmill::io::find_data_file("theory.toml")
                                                       : std::filesystem::path(config_path));
   const auto root = cfg.root();
-  using sagmill::io::Range;
-  const double cfg_diameter = root.section("drum").get_double("diameter_m", 6.0, Range::positive());
-  const auto sp = root.section("speed");
-  const double cfg_min = sp.get_double("min_rad_s", 1.28, Range::non_negative());
-  const double cfg_max = sp.get_double("max_rad_s", 1.64, Range::non_negative());
-  const double cfg_step = sp.get_double("step_rad_s", 0.04, Range::positive());
-  const auto ball = root.section("ball");
-  const double ball_d = ball.get_double("diameter_m", 0.1, Range::positive());
-  const double ball_rho = ball.get_double("density_kg_m3", 7850.0, Range::positive());
-  const double cfg_g =
-      root.section("physics").get_double("gravity_m_s2", 9.80665, Range::positive());
+  const auto tc = sagmill::analytic::read_theory_config(root);
   cfg.reject_unknown_keys();
 
   TheoryInputs in;
-  in.radius_m = radius ? *radius : (diameter ? *diameter : cfg_diameter) / 2.0;
-  in.gravity_m_s2 = gravity.value_or(cfg_g);
-  in.mass_kg = mass.value_or(ball_rho * M_PI / 6.0 * ball_d * ball_d * ball_d);
+  in.radius_m = radius ? *radius : (diameter ? *diameter : tc.diameter_m) / 2.0;
+  in.gravity_m_s2 = gravity.value_or(tc.gravity_m_s2);
+  in.mass_kg = mass.value_or(tc.ball_density_kg_m3 * M_PI / 6.0 * tc.ball_diameter_m *
+                             tc.ball_diameter_m * tc.ball_diameter_m);
   if (speed) {
     in.speeds_rad_s = {*speed};
   } else {
-    const double lo = from.value_or(cfg_min), hi = to.value_or(cfg_max),
-                 dw = step.value_or(cfg_step);
+    const double lo = from.value_or(tc.min_rad_s), hi = to.value_or(tc.max_rad_s),
+                 dw = step.value_or(tc.step_rad_s);
     if (!(dw > 0.0) || !std::isfinite(dw)) throw InputError("--step must be > 0");
     if (!(hi >= lo)) throw InputError("--to must be >= --from");
     const auto n = static_cast<long>(std::floor((hi - lo) / dw + 1e-9));

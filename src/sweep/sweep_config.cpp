@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "sagmill/dem/output_settings.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/csv.hpp"
@@ -88,7 +89,7 @@ SweepConfig read_sweep_config(const fs::path& path, const std::string& strategy_
     throw InputError(dem_section.where("config") +
                      ": missing: the base sag_dem config (path relative to this file)");
   }
-  fs::path base = dem_section.get_string("config", "");
+  fs::path base = dem_section.require_string("config");
   if (base.is_relative()) base = dir / base;
   c.base_config = base;
   try {
@@ -104,11 +105,7 @@ SweepConfig read_sweep_config(const fs::path& path, const std::string& strategy_
     c.protocol = dem::RunProtocol::from_config(b);
     // The sweep writes no VTK, PNG or checkpoint of its own per run: [output] is read (so
     // a sag_dem config can be used as it is) and ignored.
-    const auto out = b.section("output");
-    (void)out.get_bool("vtk", true);
-    (void)out.get_double("vtk_interval_s", 1.0);
-    (void)out.get_bool("png", true);
-    (void)out.get_double("checkpoint_interval_s", 0.0);
+    (void)dem::read_output_settings(b);
     base_cfg.reject_unknown_keys();
     c.protocol.validate(base.string());
   }
