@@ -144,7 +144,7 @@ TEST(ConfigSchema, RecordsTypeDefaultRangeAndRequired) {
 TEST(ConfigSchema, CaptureCollectsConfigsParsedInScopeAndMerges) {
   sagmill::io::SchemaCapture capture;
   for (const char* mode : {"a", "b"}) {
-    const auto cfg = Config::parse(std::string("mode = \"") + mode + "\"\n", "m.toml");
+    const auto cfg = Config::parse(std::string("w = 2.0\nmode = \"") + mode + "\"\n", "m.toml");
     const auto root = cfg.root();
     if (root.get_string("mode", "a") == "a") {
       (void)root.get_double("w", 1.0);
