@@ -46,8 +46,6 @@ if(SAGMILL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-# After enable_testing(): tools/ registers the test that the generated docs are current.
-add_subdirectory(tools)
 
 include(SagmillPackaging)
 include(SagmillDocs)

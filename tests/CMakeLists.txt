@@ -17,3 +17,17 @@ add_subdirectory(integration)
 if(SAGMILL_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)
 endif()
+
+# The committed docs/config-reference.md is what the validators say (apps/config_reference.cmake).
+if(TARGET sagmill_config_reference)
+  add_test(NAME ConfigReference.UpToDate
+    COMMAND ${CMAKE_COMMAND}
+            -DGENERATOR=$<TARGET_FILE:sagmill_config_reference>
+            -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DOUTPUT=${PROJECT_BINARY_DIR}/config-reference.md
+            -DBUILD_DIR=${PROJECT_BINARY_DIR}
+            -P ${PROJECT_SOURCE_DIR}/cmake/CheckConfigReference.cmake)
+  set_tests_properties(ConfigReference.UpToDate PROPERTIES
+    LABELS unit
+    ENVIRONMENT "SAGMILL_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endif()

@@ -93,10 +93,10 @@ TEST(SweepZone, TheZoneFloorRisesAboveTheBedOfEveryCaseOfThePapersGrid) {
   heavy.number = 60000;
   const auto p = case_probes(c, heavy);
   EXPECT_GT(p.zone.y_min, c.base_probes.zone.y_min);
-  EXPECT_NEAR(p.zone.y_min * R, -R + bed_depth_m(R, 60000 * M_PI / 6.0 * 1e-3 / 0.6 /
-                                                         (M_PI * R * R * 4.0)) +
-                                   2.0 * 0.1,
-              1e-9);
+  EXPECT_NEAR(
+      p.zone.y_min * R,
+      -R + bed_depth_m(R, 60000 * M_PI / 6.0 * 1e-3 / 0.6 / (M_PI * R * R * 4.0)) + 2.0 * 0.1,
+      1e-9);
 }
 
 TEST(SweepStrategies, CoarseSpeedsAreAnEvenSubsetWithBothEnds) {
