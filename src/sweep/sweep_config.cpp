@@ -97,6 +97,7 @@ SweepConfig read_sweep_config(const fs::path& path, const std::string& strategy_
   } catch (const InputError& e) {
     throw InputError(dem_section.where("config") + ": " + e.what());
   }
+  std::string physics;  // what else the runs read: the materials file, an imported mesh
   {
     const io::Config base_cfg = io::Config::parse(c.base_text, base.string());
     const auto b = base_cfg.root();
@@ -108,15 +109,19 @@ SweepConfig read_sweep_config(const fs::path& path, const std::string& strategy_
     (void)dem::read_output_settings(b);
     base_cfg.reject_unknown_keys();
     c.protocol.validate(base.string());
-  }
-  std::string materials_text;
-  {
-    // The materials file is part of the physics: hash it with the configs.
-    const io::Config base_cfg = io::Config::parse(c.base_text, base.string());
-    if (base_cfg.root().has("materials_file")) {
-      fs::path m = base_cfg.root().get_string("materials_file", "");
+    // The materials file and an imported drum mesh are part of the physics: hash them with
+    // the configs, so an edited file makes a new sweep, never a silent continuation.
+    if (b.has("materials_file")) {
+      fs::path m = b.get_string("materials_file", "");
       if (m.is_relative()) m = base.parent_path() / m;
-      materials_text = io::read_file(m, 16u << 20);
+      physics += "\n# materials\n" + io::read_file(m, 16u << 20);
+    }
+    if (c.base_mill.mesh_imported) {
+      const auto& v = c.base_mill.mesh.vertices();
+      const auto& t = c.base_mill.mesh.triangles();
+      physics += "\n# mesh\n";
+      physics.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
+      physics.append(reinterpret_cast<const char*>(t.data()), t.size() * sizeof(t[0]));
     }
   }
 
@@ -190,8 +195,8 @@ SweepConfig read_sweep_config(const fs::path& path, const std::string& strategy_
   }
   cfg.reject_unknown_keys();
 
-  c.config_hash = io::content_hash(c.text + "\n# base config\n" + c.base_text + "\n# materials\n" +
-                                   materials_text + "\n# strategy " + c.strategy);
+  c.config_hash = io::content_hash(c.text + "\n# base config\n" + c.base_text + physics +
+                                   "\n# strategy " + c.strategy);
   return c;
 }
 

@@ -7,9 +7,13 @@
 #include <cmath>
 #include <set>
 
+#include "sagmill/dem/drum_mesh.hpp"
+#include "sagmill/dem/mesh_io.hpp"
+#include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/error.hpp"
 #include "sagmill/sweep/run_case.hpp"
 #include "sagmill/sweep/sweep_config.hpp"
+#include "test_support.hpp"
 
 namespace sagmill::sweep {
 namespace {
@@ -97,6 +101,46 @@ TEST(SweepZone, TheZoneFloorRisesAboveTheBedOfEveryCaseOfThePapersGrid) {
       p.zone.y_min * R,
       -R + bed_depth_m(R, 60000 * M_PI / 6.0 * 1e-3 / 0.6 / (M_PI * R * R * 4.0)) + 2.0 * 0.1,
       1e-9);
+}
+
+// The config hash covers what the runs read besides the configs: an edited materials file
+// or drum mesh makes another sweep (a journal of the old one is then refused).
+TEST(SweepPlan, TheConfigHashCoversTheMaterialsFileAndAnImportedMesh) {
+  test::TempDir dir;
+  dem::DrumParameters d;
+  d.diameter_m = 1.0;
+  d.length_m = 0.3;
+  d.shell_segments = 48;
+  d.axial_segments = 2;
+  d.lifters.count = 6;
+  d.lifters.height_m = 0.05;
+  d.lifters.top_width_m = 0.04;
+  const auto write_mesh = [&](double lifter_height) {
+    d.lifters.height_m = lifter_height;
+    dem::write_mesh(dir / "drum.stl", dem::generate_drum_mesh(d), dem::MeshFileFormat::stl_binary,
+                    "test drum");
+  };
+  const std::string materials =
+      std::string(SAGMILL_TEST_SOURCE_DATA) + "/materials/paper-table1.toml";
+  io::write_file_atomically(dir / "materials.toml", io::read_file(materials));
+  io::write_file_atomically(dir / "dem.toml",
+                            "materials_file = \"materials.toml\"\n[drum]\ndiameter_m = 1.0\n"
+                            "length_m = 0.3\n[drum.lifters]\ncount = 6\nheight_m = 0.05\n"
+                            "top_width_m = 0.04\n[drum.mesh]\nfile = \"drum.stl\"\n"
+                            "[charge]\nore_count = 100\nore_size_mm = 40.0\n");
+  io::write_file_atomically(dir / "sweep.toml",
+                            "[dem]\nconfig = \"dem.toml\"\n[sweep.sizes_mm]\nvalues = [40.0]\n"
+                            "[sweep.numbers]\nvalues = [100]\n[sweep.speeds_rad_s]\n"
+                            "values = [3.0, 3.5, 4.0]\n");
+  write_mesh(0.05);
+  const std::string h0 = read_sweep_config(dir / "sweep.toml").config_hash;
+  EXPECT_EQ(read_sweep_config(dir / "sweep.toml").config_hash, h0);  // same inputs, same hash
+  write_mesh(0.06);
+  const std::string h1 = read_sweep_config(dir / "sweep.toml").config_hash;
+  EXPECT_NE(h1, h0);
+  io::write_file_atomically(dir / "materials.toml",
+                            io::read_file(materials) + "\n# an edit that changes no value\n");
+  EXPECT_NE(read_sweep_config(dir / "sweep.toml").config_hash, h1);
 }
 
 TEST(SweepStrategies, CoarseSpeedsAreAnEvenSubsetWithBothEnds) {
