@@ -3,8 +3,8 @@
 # on the shipped defaults, DEM to drive (scripts/pipeline.sh): one DEM run of the default
 # charge, the cross-over test of data/sweeps/quick.toml, the response surface fitted to its
 # optimal speeds, the drive scenarios with targets from the fit and from the paper's
-# Eq. (13), and out/index.html with every table and figure. About 10 minutes on 2 cores;
-# run it again and the finished DEM run and sweep cases are reused.
+# Eq. (13), and out/index.html with every table and figure. About 8 minutes on 2 cores
+# after the build; run it again and the finished DEM run and sweep cases are reused.
 # Outputs go to out/ (override with SAGMILL_OUT_DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
