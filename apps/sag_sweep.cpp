@@ -479,19 +479,19 @@ int cmd_status(const std::string& dir, bool json_out) {
 
 int cmd_merge(const std::vector<std::string>& dirs, const std::string& out_arg, bool plots) {
   std::vector<fs::path> journals;
-  nlohmann::json first_plan;
+  std::vector<nlohmann::json> plans;
   nlohmann::json keys = nlohmann::json::array();
   for (const auto& d : dirs) {
-    const auto plan = read_plan(d);
-    if (first_plan.is_null()) first_plan = plan;
-    for (const auto& k : plan["cases"])
+    plans.push_back(read_plan(d));
+    for (const auto& k : plans.back()["cases"])
       keys.push_back(k);
     journals.push_back(fs::path(d) / kJournalName);
   }
+  const nlohmann::json& first_plan = plans.front();
   const sw::MergedSweep m = sw::merge_journals(journals);  // refuses mixed configs
-  for (const auto& d : dirs) {
-    if (read_plan(d)["config_hash"] != m.config_hash) {
-      throw InputError(d + ": its plan's config hash differs from its journal's");
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    if (plans[k]["config_hash"] != m.config_hash) {
+      throw InputError(dirs[k] + ": its plan's config hash differs from its journal's");
     }
   }
   const fs::path out(out_arg);
