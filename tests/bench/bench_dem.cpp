@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <random>
@@ -47,9 +49,9 @@ struct Bed {
   int tiles_x = 1, tiles_z = 1;
 };
 
-std::unique_ptr<Simulation> make_sim(const Bed& bed) {
+std::unique_ptr<Simulation> make_sim(const Bed& bed, const std::string& rolling = "cdt") {
   SimulationSettings s;
-  s.model.rolling = "cdt";
+  s.model.rolling = rolling;
   auto sim = std::make_unique<Simulation>(s, ore_table());
   for (const Vec3& p : bed.positions)
     sim->add_particle({p, {}, {}, kRadius, 0});
@@ -68,9 +70,11 @@ std::vector<Vec3> positions_of(const Simulation& sim) {
   return out;
 }
 
-// Settled beds are cached as raw doubles in the working directory (delete to rebuild).
+// Settled beds are cached as raw doubles in the build folder (delete to rebuild): never in
+// the working folder, where they ended up committed once.
 std::string cache_file(int tiles_x, int tiles_z) {
-  return "bench_dem_bed_" + std::to_string(tiles_x) + "x" + std::to_string(tiles_z) + ".bin";
+  return std::string(SAGMILL_BENCH_CACHE_DIR) + "/bench_dem_bed_" + std::to_string(tiles_x) + "x" +
+         std::to_string(tiles_z) + ".bin";
 }
 
 bool load_cached(Bed& bed) {
@@ -180,6 +184,58 @@ BENCHMARK(BM_SettledBed)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(5.0);
 
+// --state_hash=cdt|epsd [--steps=N]: pours the 10k lattice (as the first settled bed) with
+// that rolling model, runs N steps (default 4000: poured, collapsed and at rest) on
+// OMP_NUM_THREADS threads and prints a hash of the final positions and velocities. The same
+// hash from two builds, or two thread counts, means the same trajectory bit for bit.
+int state_hash(const std::string& rolling, std::uint64_t steps) {
+  Bed bed;
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> jitter(-0.04 * kRadius, 0.04 * kRadius);
+  for (int j = 0; j < kLayers; ++j) {
+    for (int i = 0; i < kSide; ++i) {
+      for (int k = 0; k < kSide; ++k) {
+        bed.positions.push_back({(i + 0.5) * kSpacing + jitter(rng),
+                                 (j + 0.5) * kSpacing + jitter(rng),
+                                 (k + 0.5) * kSpacing + jitter(rng)});
+      }
+    }
+  }
+  auto sim = make_sim(bed, rolling);
+  sim->step(steps);
+  const auto& p = sim->particles();
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the bits, in stable-id order
+  std::vector<std::size_t> slot(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k)
+    slot[p.id[k]] = k;
+  for (std::size_t s : slot) {
+    for (double v : {p.x[s], p.y[s], p.z[s], p.vx[s], p.vy[s], p.vz[s]}) {
+      std::uint64_t b;
+      std::memcpy(&b, &v, sizeof b);
+      h = (h ^ b) * 1099511628211ull;
+    }
+  }
+  std::printf("10k bed, rolling %s, %llu steps on %d threads: state hash %016llx\n",
+              rolling.c_str(), static_cast<unsigned long long>(steps), omp_get_max_threads(),
+              static_cast<unsigned long long>(h));
+  return 0;
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  std::string rolling;
+  std::uint64_t steps = 4000;
+  for (int k = 1; k < argc; ++k) {
+    if (std::strncmp(argv[k], "--state_hash=", 13) == 0) rolling = argv[k] + 13;
+    if (std::strncmp(argv[k], "--steps=", 8) == 0) {
+      steps = static_cast<std::uint64_t>(std::strtoull(argv[k] + 8, nullptr, 10));
+    }
+  }
+  if (!rolling.empty()) return state_hash(rolling, steps);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
