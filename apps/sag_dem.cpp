@@ -25,10 +25,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app_common.hpp"
+#include "sagmill/dem/drum/mesh_io.hpp"
+#include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/dem/measure/mill_run.hpp"
-#include "sagmill/dem/mesh_io.hpp"
-#include "sagmill/dem/mill.hpp"
-#include "sagmill/dem/output_settings.hpp"
+#include "sagmill/dem/measure/output_settings.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/config.hpp"

@@ -18,7 +18,7 @@ set(DOXYGEN_OUTPUT_DIRECTORY "${SAGMILL_DOCS_DIR}/api")
 set(DOXYGEN_WARN_LOGFILE "${SAGMILL_DOCS_DIR}/doxygen-warnings.log")
 set(DOXYGEN_GENERATE_HTML YES)
 set(DOXYGEN_GENERATE_LATEX NO)
-# Show includes as users write them: "sagmill/dem/mill.hpp".
+# Show includes as users write them: "sagmill/dem/drum/mill.hpp".
 set(DOXYGEN_FULL_PATH_NAMES YES)
 set(DOXYGEN_STRIP_FROM_PATH "${PROJECT_SOURCE_DIR}/include" "${SAGMILL_GENERATED_INCLUDE_DIR}"
   "${PROJECT_SOURCE_DIR}")

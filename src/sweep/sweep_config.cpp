@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "sagmill/dem/output_settings.hpp"
+#include "sagmill/dem/measure/output_settings.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/csv.hpp"

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "sagmill/dem/simulation.hpp"
-#include "sagmill/dem/walls.hpp"
+#include "sagmill/dem/engine/simulation.hpp"
+#include "sagmill/dem/engine/walls.hpp"
 
 namespace {
 

@@ -26,9 +26,9 @@
 #include <memory>
 #include <string>
 
-#include "sagmill/dem/mesh_drum_wall.hpp"
-#include "sagmill/dem/mesh_io.hpp"
-#include "sagmill/dem/mill.hpp"
+#include "sagmill/dem/drum/mesh_drum_wall.hpp"
+#include "sagmill/dem/drum/mesh_io.hpp"
+#include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 
 namespace {

@@ -14,10 +14,10 @@
 #include <random>
 #include <vector>
 
-#include "sagmill/dem/drum_mesh.hpp"
-#include "sagmill/dem/mesh_bvh.hpp"
-#include "sagmill/dem/mesh_contact.hpp"
-#include "sagmill/dem/mesh_drum_wall.hpp"
+#include "sagmill/dem/drum/drum_mesh.hpp"
+#include "sagmill/dem/drum/mesh_bvh.hpp"
+#include "sagmill/dem/drum/mesh_contact.hpp"
+#include "sagmill/dem/drum/mesh_drum_wall.hpp"
 
 namespace {
 

@@ -3,7 +3,8 @@
 file(GLOB SAGMILL_DEM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 file(GLOB SAGMILL_DEM_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validate_*.cpp)
 if(SAGMILL_DEM_UNIT_TESTS)
-  sagmill_add_gtest(test_dem SOURCES ${SAGMILL_DEM_UNIT_TESTS} DEPS sagmill::dem LABELS unit)
+  sagmill_add_gtest(test_dem SOURCES ${SAGMILL_DEM_UNIT_TESTS} DEPS sagmill::dem sagmill_dem_internal
+                    LABELS unit)
 endif()
 if(SAGMILL_DEM_VALIDATION_TESTS)
   sagmill_add_gtest(validate_dem SOURCES ${SAGMILL_DEM_VALIDATION_TESTS} DEPS sagmill::dem

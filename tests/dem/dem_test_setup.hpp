@@ -6,8 +6,8 @@
 #include <random>
 #include <string>
 
-#include "sagmill/dem/material.hpp"
-#include "sagmill/dem/simulation.hpp"
+#include "sagmill/dem/contact/material.hpp"
+#include "sagmill/dem/engine/simulation.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 
 namespace sagmill::dem::test {

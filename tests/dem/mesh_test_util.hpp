@@ -5,8 +5,8 @@
 #include <random>
 #include <vector>
 
-#include "sagmill/dem/drum_mesh.hpp"
-#include "sagmill/dem/triangle_mesh.hpp"
+#include "sagmill/dem/drum/drum_mesh.hpp"
+#include "sagmill/dem/drum/triangle_mesh.hpp"
 #include "sagmill/dem/vec3.hpp"
 
 namespace sagmill::dem::tm {

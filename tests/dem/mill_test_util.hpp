@@ -5,7 +5,7 @@
 #include <string>
 
 #include "dem_test_setup.hpp"
-#include "sagmill/dem/mill.hpp"
+#include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/io/config.hpp"
 
 namespace sagmill::dem::test {

@@ -12,8 +12,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "sagmill/dem/batch_means.hpp"
-#include "sagmill/dem/mill.hpp"
+#include "sagmill/dem/drum/mill.hpp"
+#include "sagmill/dem/measure/batch_means.hpp"
 #include "sagmill/io/data_path.hpp"
 
 namespace sagmill::dem {

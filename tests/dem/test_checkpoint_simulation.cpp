@@ -9,8 +9,8 @@
 #include <string>
 
 #include "dem_test_setup.hpp"
-#include "sagmill/dem/simulation.hpp"
-#include "sagmill/dem/walls.hpp"
+#include "sagmill/dem/engine/simulation.hpp"
+#include "sagmill/dem/engine/walls.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/error.hpp"
 

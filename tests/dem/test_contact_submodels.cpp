@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "sagmill/dem/contact_model.hpp"
+#include "sagmill/dem/contact/contact_model.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sagmill/dem/drum_motion.hpp"
+#include "sagmill/dem/drum/drum_motion.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
 

@@ -11,9 +11,9 @@
 #include <set>
 
 #include "dem_test_setup.hpp"
-#include "sagmill/dem/simulation.hpp"
-#include "sagmill/dem/time_step.hpp"
-#include "sagmill/dem/walls.hpp"
+#include "sagmill/dem/engine/simulation.hpp"
+#include "sagmill/dem/engine/time_step.hpp"
+#include "sagmill/dem/engine/walls.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
 

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "dem_test_setup.hpp"
-#include "sagmill/dem/contact_model.hpp"
-#include "sagmill/dem/material.hpp"
+#include "sagmill/dem/contact/contact_model.hpp"
+#include "sagmill/dem/contact/material.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
 #include "test_support.hpp"

@@ -8,8 +8,8 @@
 #include <random>
 
 #include "mesh_test_util.hpp"
-#include "sagmill/dem/drum_mesh.hpp"
-#include "sagmill/dem/mesh_contact.hpp"
+#include "sagmill/dem/drum/drum_mesh.hpp"
+#include "sagmill/dem/drum/mesh_contact.hpp"
 
 namespace sagmill::dem {
 namespace {

@@ -7,8 +7,8 @@
 #include <map>
 
 #include "mesh_test_util.hpp"
-#include "sagmill/dem/drum_mesh.hpp"
-#include "sagmill/dem/mesh_contact.hpp"
+#include "sagmill/dem/drum/drum_mesh.hpp"
+#include "sagmill/dem/drum/mesh_contact.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
 #include "test_support.hpp"

@@ -10,8 +10,8 @@
 #include <random>
 
 #include "mesh_test_util.hpp"
-#include "sagmill/dem/drum_mesh.hpp"
-#include "sagmill/dem/mesh_drum_wall.hpp"
+#include "sagmill/dem/drum/drum_mesh.hpp"
+#include "sagmill/dem/drum/mesh_drum_wall.hpp"
 
 namespace sagmill::dem {
 namespace {

@@ -13,10 +13,10 @@
 #include <string>
 
 #include "mesh_test_util.hpp"
-#include "sagmill/dem/drum_mesh.hpp"
-#include "sagmill/dem/mesh_bvh.hpp"
-#include "sagmill/dem/mesh_contact.hpp"
-#include "sagmill/dem/mesh_drum_wall.hpp"
+#include "sagmill/dem/drum/drum_mesh.hpp"
+#include "sagmill/dem/drum/mesh_bvh.hpp"
+#include "sagmill/dem/drum/mesh_contact.hpp"
+#include "sagmill/dem/drum/mesh_drum_wall.hpp"
 
 namespace sagmill::dem {
 namespace {

@@ -8,8 +8,8 @@
 #include <limits>
 
 #include "mesh_test_util.hpp"
-#include "sagmill/dem/drum_mesh.hpp"
-#include "sagmill/dem/mesh_io.hpp"
+#include "sagmill/dem/drum/drum_mesh.hpp"
+#include "sagmill/dem/drum/mesh_io.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"

@@ -6,8 +6,8 @@
 #include <random>
 
 #include "mesh_test_util.hpp"
-#include "sagmill/dem/mesh_contact.hpp"
-#include "sagmill/dem/triangle_mesh.hpp"
+#include "sagmill/dem/drum/mesh_contact.hpp"
+#include "sagmill/dem/drum/triangle_mesh.hpp"
 #include "sagmill/io/error.hpp"
 
 namespace sagmill::dem {

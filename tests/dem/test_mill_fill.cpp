@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "mill_test_util.hpp"
-#include "sagmill/dem/mesh_drum_wall.hpp"
+#include "sagmill/dem/drum/mesh_drum_wall.hpp"
 #include "sagmill/io/error.hpp"
 
 namespace sagmill::dem {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "mill_test_util.hpp"
-#include "sagmill/dem/mill.hpp"
+#include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
 

@@ -1,4 +1,4 @@
-// The pair pass evaluates its contacts two at a time (src/dem/pair_kernel.hpp), by a copy
+// The pair pass evaluates its contacts two at a time (src/dem/engine/pair_kernel.hpp), by a copy
 // of the contact law that must stay bit-identical to the scalar one (evaluate_contact),
 // which the walls still use. Random contacts of every kind, two per call: sticking and
 // sliding, fresh (empty) and loaded springs, a spring along the normal, frictionless pairs
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <random>
 
-#include "../../src/dem/pair_kernel.hpp"
+#include "dem/engine/pair_kernel.hpp"
 #include "dem_test_setup.hpp"
 
 namespace sagmill::dem {

@@ -1,4 +1,4 @@
-// The split of the pair and gather passes between threads (src/dem/parallel.hpp) adapts
+// The split of the pair and gather passes between threads (src/dem/engine/parallel.hpp) adapts
 // from call to call, and a thread that finishes early takes groups from another's run. The
 // results stay bit-identical only because, whatever the shares and whoever steals, every
 // chunk runs exactly once and each group of `align` chunks (a reaction block) runs whole,
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <vector>
 
-#include "../../src/dem/parallel.hpp"
+#include "dem/engine/parallel.hpp"
 
 namespace sagmill::dem {
 namespace {

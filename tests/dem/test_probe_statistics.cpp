@@ -4,9 +4,9 @@
 #include <cmath>
 #include <random>
 
-#include "sagmill/dem/batch_means.hpp"
-#include "sagmill/dem/log_histogram.hpp"
-#include "sagmill/dem/steady_state.hpp"
+#include "sagmill/dem/measure/batch_means.hpp"
+#include "sagmill/dem/measure/log_histogram.hpp"
+#include "sagmill/dem/measure/steady_state.hpp"
 #include "sagmill/io/error.hpp"
 
 namespace {

@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "dem_test_setup.hpp"
-#include "sagmill/dem/probes.hpp"
-#include "sagmill/dem/walls.hpp"
+#include "sagmill/dem/engine/walls.hpp"
+#include "sagmill/dem/measure/probes.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"

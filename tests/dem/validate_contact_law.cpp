@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "dem_test_setup.hpp"
-#include "sagmill/dem/simulation.hpp"
-#include "sagmill/dem/walls.hpp"
+#include "sagmill/dem/engine/simulation.hpp"
+#include "sagmill/dem/engine/walls.hpp"
 
 namespace {
 

@@ -13,10 +13,10 @@
 #include "dem_test_setup.hpp"
 #include "mesh_test_util.hpp"
 #include "sagmill/analytic/ball_trajectory.hpp"
-#include "sagmill/dem/drum_mesh.hpp"
-#include "sagmill/dem/mesh_drum_wall.hpp"
-#include "sagmill/dem/simulation.hpp"
-#include "sagmill/dem/walls.hpp"
+#include "sagmill/dem/drum/drum_mesh.hpp"
+#include "sagmill/dem/drum/mesh_drum_wall.hpp"
+#include "sagmill/dem/engine/simulation.hpp"
+#include "sagmill/dem/engine/walls.hpp"
 
 namespace sagmill::dem {
 namespace {

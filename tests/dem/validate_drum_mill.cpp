@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "mill_test_util.hpp"
-#include "sagmill/dem/batch_means.hpp"
+#include "sagmill/dem/measure/batch_means.hpp"
 
 namespace sagmill::dem {
 namespace {

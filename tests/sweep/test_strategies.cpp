@@ -7,8 +7,8 @@
 #include <cmath>
 #include <set>
 
-#include "sagmill/dem/drum_mesh.hpp"
-#include "sagmill/dem/mesh_io.hpp"
+#include "sagmill/dem/drum/drum_mesh.hpp"
+#include "sagmill/dem/drum/mesh_io.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/error.hpp"
 #include "sagmill/sweep/run_case.hpp"

@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/dem/measure/mill_run.hpp"
-#include "sagmill/dem/mill.hpp"
-#include "sagmill/dem/probes.hpp"
+#include "sagmill/dem/measure/probes.hpp"
 #include "sagmill/sweep/case_result.hpp"
 #include "sagmill/sweep/optimum.hpp"
 

@@ -27,10 +27,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sagmill/dem/batch_means.hpp"
-#include "sagmill/dem/mill.hpp"
-#include "sagmill/dem/probes.hpp"
-#include "sagmill/dem/steady_state.hpp"
+#include "sagmill/dem/drum/mill.hpp"
+#include "sagmill/dem/measure/batch_means.hpp"
+#include "sagmill/dem/measure/probes.hpp"
+#include "sagmill/dem/measure/steady_state.hpp"
 
 namespace sagmill::io {
 class ConfigSection;

@@ -1,0 +1,240 @@
+#include "sagmill/dem/drum/mesh_drum_wall.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sagmill/io/error.hpp"
+
+namespace sagmill::dem {
+
+namespace {
+
+// d rounded down to a float, so that a distance test against it never skips a triangle
+// that the exact distance would keep.
+float float_below(double d) {
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) > d) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+
+}  // namespace
+
+void MeshDrumWall::append_by_distance(const std::vector<std::uint32_t>& ids,
+                                      const std::vector<double>& dist,
+                                      std::vector<std::uint32_t>& out_ids,
+                                      std::vector<float>& out_dist) {
+  thread_local std::vector<std::pair<double, std::uint32_t>> keyed;
+  keyed.clear();
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    keyed.emplace_back(dist[k], ids[k]);
+  std::sort(keyed.begin(), keyed.end());
+  for (const auto& [d, id] : keyed) {
+    out_ids.push_back(id);
+    out_dist.push_back(float_below(d));
+  }
+}
+
+MeshDrumWall::MeshDrumWall(TriangleMesh mesh, RotatingFrame motion, int material,
+                           MeshDrumWallOptions options)
+    : mesh_(std::make_unique<TriangleMesh>(std::move(mesh))),
+      motion_(std::move(motion)),
+      material_(material),
+      options_(options) {
+  if (mesh_->empty()) throw InputError("drum wall: the mesh has no triangles");
+  features_ = std::make_unique<MeshFeatures>(*mesh_, options_.coplanar_tolerance_rad,
+                                             options_.smooth_angle_rad);
+  bvh_ = std::make_unique<MeshBvh>(*mesh_);
+  offset_.assign(1, 0);
+}
+
+MeshDrumWall::~MeshDrumWall() = default;
+
+void MeshDrumWall::set_time(double t) {
+  motion_.set_time(t);
+}
+
+void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, const double* z,
+                           const double* radius, double skin) {
+  skin_ = std::max(skin, 0.0);
+  allowance_ = options_.rotation_allowance_m >= 0.0 ? options_.rotation_allowance_m : skin_;
+  theta_at_rebuild_ = motion_.angle();
+  // Drum-frame motion of a centre until the next rebuild, and the slack of a new cache.
+  const double bound = skin_ + allowance_;
+  const double extra = options_.persistence_m >= 0.0 ? options_.persistence_m : 0.25 * skin_;
+  old_offset_.swap(offset_);
+  old_ids_.swap(ids_);
+  old_dist_.swap(dist_);
+  const std::size_t old_n = old_offset_.empty() ? 0 : old_offset_.size() - 1;
+  centre0_.resize(n);
+  reach_.resize(n);
+  offset_.assign(n + 1, 0);
+  wide_.resize(n);
+  const double tol = features_->length_tolerance();
+  const double wide_skin = bound + extra + skin_;
+  // Candidates per block of spheres into the block's own (reused) buffer, then one prefix
+  // sum and copy: no allocation per sphere.
+  constexpr std::size_t kBlock = 256;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  if (block_.size() < blocks) block_.resize(blocks);
+  double max_rho = 0.0;
+  std::size_t kept = 0;
+  const auto count = static_cast<std::ptrdiff_t>(blocks);
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : max_rho) reduction(+ : kept)
+  for (std::ptrdiff_t b = 0; b < count; ++b) {
+    thread_local std::vector<std::uint32_t> found;
+    thread_local std::vector<double> found_dist;
+    std::vector<std::uint32_t>& ids = block_[static_cast<std::size_t>(b)].ids;
+    std::vector<float>& dist = block_[static_cast<std::size_t>(b)].dist;
+    ids.clear();
+    dist.clear();
+    const std::size_t begin = static_cast<std::size_t>(b) * kBlock;
+    const std::size_t end = std::min(n, begin + kBlock);
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 c = motion_.to_drum({x[i], y[i], z[i]});
+      max_rho = std::max(max_rho, std::hypot(c.x, c.y));
+      const std::size_t first = ids.size();
+      if (i < old_n && radius[i] + norm(c - centre0_[i]) + bound <= reach_[i]) {
+        // Still valid through the next interval: keep it.
+        ids.insert(ids.end(), old_ids_.begin() + static_cast<std::ptrdiff_t>(old_offset_[i]),
+                   old_ids_.begin() + static_cast<std::ptrdiff_t>(old_offset_[i + 1]));
+        dist.insert(dist.end(), old_dist_.begin() + static_cast<std::ptrdiff_t>(old_offset_[i]),
+                    old_dist_.begin() + static_cast<std::ptrdiff_t>(old_offset_[i + 1]));
+        offset_[i + 1] = ids.size() - first;
+        ++kept;
+        continue;
+      }
+      centre0_[i] = c;
+      const double need = radius[i] + (bound + extra);
+      // The cache: all triangles within `need` of c, taken from the wide ball when it holds
+      // that sphere (margin 4 tol for rounding), else from a new, wider BVH query that
+      // becomes the wide ball.
+      WideBall& wb = wide_[i];
+      if (!(norm(c - wb.centre) + need + 4.0 * tol <= wb.radius)) {
+        bvh_->candidates(c, radius[i], wide_skin, wb.ids);
+        wb.centre = c;
+        wb.radius = radius[i] + wide_skin;
+      }
+      bvh_->filter_candidates(c, radius[i], bound + extra, wb.ids.data(), wb.ids.size(), found,
+                              &found_dist);
+      // No triangle within `need`: every triangle is at least the distance field's bound
+      // away, so the empty cache holds up to there.
+      reach_[i] = found.empty() ? std::max(need, bvh_->distance_lower_bound(c)) : need;
+      offset_[i + 1] = found.size();
+      append_by_distance(found, found_dist, ids, dist);
+    }
+  }
+  max_rho_ = max_rho;
+  kept_ = kept;
+  for (std::size_t i = 0; i < n; ++i)
+    offset_[i + 1] += offset_[i];
+  ids_.resize(offset_.back());
+  dist_.resize(offset_.back());
+  for (std::size_t b = 0; b < blocks; ++b) {
+    std::copy(block_[b].ids.begin(), block_[b].ids.end(),
+              ids_.begin() + static_cast<std::ptrdiff_t>(offset_[b * kBlock]));
+    std::copy(block_[b].dist.begin(), block_[b].dist.end(),
+              dist_.begin() + static_cast<std::ptrdiff_t>(offset_[b * kBlock]));
+  }
+  stale_.store(0, std::memory_order_relaxed);
+}
+
+void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
+  const std::size_t n = order.size();
+  if (offset_.size() != n + 1 || centre0_.size() != n || dist_.size() != ids_.size())
+    return;  // no cache of these spheres
+  std::vector<std::size_t> offset(n + 1, 0);
+  std::vector<std::uint32_t> ids;
+  std::vector<float> dist;
+  ids.reserve(ids_.size());
+  dist.reserve(dist_.size());
+  std::vector<Vec3> centre0(n);
+  std::vector<double> reach(n);
+  std::vector<WideBall> wide(wide_.size() == n ? n : 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t o = order[k];
+    ids.insert(ids.end(), ids_.begin() + static_cast<std::ptrdiff_t>(offset_[o]),
+               ids_.begin() + static_cast<std::ptrdiff_t>(offset_[o + 1]));
+    dist.insert(dist.end(), dist_.begin() + static_cast<std::ptrdiff_t>(offset_[o]),
+                dist_.begin() + static_cast<std::ptrdiff_t>(offset_[o + 1]));
+    offset[k + 1] = ids.size();
+    centre0[k] = centre0_[o];
+    reach[k] = reach_[o];
+    if (!wide.empty()) wide[k] = std::move(wide_[o]);
+  }
+  offset_.swap(offset);
+  ids_.swap(ids);
+  dist_.swap(dist);
+  centre0_.swap(centre0);
+  reach_.swap(reach);
+  wide_.swap(wide);
+}
+
+void MeshDrumWall::find_contacts(std::size_t i, const Vec3& centre, double radius,
+                                 std::vector<WallContact>& out) const {
+  const Vec3 c = motion_.to_drum(centre);
+  const std::size_t first = out.size();
+  const double moved = i < centre0_.size() ? norm(c - centre0_[i]) : 0.0;
+  if (i < centre0_.size() && radius + moved <= reach_[i]) {
+    const std::size_t begin = offset_[i], end = offset_[i + 1];
+    if (begin == end) return;  // nothing within reach: most of the charge, most steps
+    // A cached triangle d from centre0 is at least d − moved from the sphere's centre
+    // (triangle inequality), and one r + 3 tol + 2 (r + 2 tol) δ or more away can yield no
+    // contact (nor one of its patch, edge or vertex: the rules' lateral slack, δ the patches'
+    // deviation from flat; see sphere_mesh_contacts). The cache is nearest first, so the
+    // triangles in reach are a prefix, empty for a sphere one layer in from the liner.
+    // sphere_mesh_contacts takes its candidates in any order: the contacts and their order
+    // are the same as from the whole cache.
+    const double tol = features_->length_tolerance();
+    const double out_of_reach =
+        radius + moved + 3.0 * tol + 2.0 * (radius + 2.0 * tol) * features_->patch_deviation();
+    std::size_t in_reach = begin;
+    while (in_reach < end && static_cast<double>(dist_[in_reach]) < out_of_reach)
+      ++in_reach;
+    if (in_reach == begin) return;
+    sphere_mesh_contacts(*features_, ids_.data() + begin, in_reach - begin, c, radius, out);
+  } else {
+    thread_local std::vector<std::uint32_t> direct;
+    bvh_->candidates(c, radius, 0.0, direct);
+    sphere_mesh_contacts(*features_, direct.data(), direct.size(), c, radius, out);
+    stale_.fetch_add(1, std::memory_order_relaxed);
+  }
+  for (std::size_t k = first; k < out.size(); ++k) {
+    WallContact& w = out[k];
+    w.point = motion_.to_world(w.point);
+    w.normal = motion_.to_world(w.normal);
+    w.wall_velocity = motion_.wall_velocity(w.point);
+    w.wall_angular_velocity = {0.0, 0.0, motion_.omega()};
+  }
+}
+
+void MeshDrumWall::mark_reachable(std::size_t n, const double*, const double*, const double*,
+                                  const double*, double, std::uint8_t* reach) const {
+  // Called right after rebuild() with the same centres; a sphere the cache has not seen
+  // (never the case through the engine) is marked, so its find_contacts falls back to the
+  // BVH.
+  const auto nn = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (nn >= 4096)
+  for (long q = 0; q < nn; ++q) {
+    const auto i = static_cast<std::size_t>(q);
+    if (i + 1 >= offset_.size() || offset_[i + 1] > offset_[i]) reach[i] = 1;
+  }
+}
+
+std::vector<std::uint32_t> MeshDrumWall::cached_candidates(std::size_t i) const {
+  if (i + 1 >= offset_.size()) return {};
+  std::vector<std::uint32_t> ids(ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]),
+                                 ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i + 1]));
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+bool MeshDrumWall::needs_rebuild() const {
+  if (centre0_.empty()) return false;
+  // A sphere may sit skin/2 further out than any cached centre by now: |Δθ| times that
+  // radius bounds how far the rotation alone moved it in the drum frame.
+  return std::abs(motion_.angle() - theta_at_rebuild_) * (max_rho_ + 0.5 * skin_) >
+         0.5 * skin_ + allowance_;
+}
+
+}  // namespace sagmill::dem
