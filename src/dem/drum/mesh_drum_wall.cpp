@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "dem/engine/state_bytes.hpp"
 #include "sagmill/io/error.hpp"
 
 namespace sagmill::dem {
@@ -235,6 +236,80 @@ bool MeshDrumWall::needs_rebuild() const {
   // radius bounds how far the rotation alone moved it in the drum frame.
   return std::abs(motion_.angle() - theta_at_rebuild_) * (max_rho_ + 0.5 * skin_) >
          0.5 * skin_ + allowance_;
+}
+
+// --- checkpoint ----------------------------------------------------------------
+
+std::string MeshDrumWall::save_state() const {
+  detail::ByteWriter w;
+  w.scalar(static_cast<std::uint8_t>(motion_.mode() == RotatingFrame::Mode::driven));
+  w.scalar(motion_.time());
+  w.scalar(motion_.angle());
+  w.scalar(motion_.omega());
+  w.array(offset_);
+  w.array(ids_);
+  w.array(centre0_);
+  w.array(reach_);
+  w.scalar(skin_);
+  w.scalar(allowance_);
+  w.scalar(theta_at_rebuild_);
+  w.scalar(max_rho_);
+  w.scalar(static_cast<std::uint64_t>(stale_queries()));
+  return w.str();
+}
+
+void MeshDrumWall::restore_state(const std::string& bytes) {
+  detail::ByteReader r(bytes, "the drum mesh wall");
+  const bool driven = r.scalar<std::uint8_t>() != 0;
+  if (driven != (motion_.mode() == RotatingFrame::Mode::driven)) {
+    throw InputError("checkpoint: the drum's motion mode differs from the configured one");
+  }
+  const double t = r.scalar<double>();
+  const double theta = r.scalar<double>();
+  const double omega = r.scalar<double>();
+  motion_.set_state(t, theta, omega);
+  r.array(offset_);
+  r.array(ids_);
+  r.array(centre0_);
+  r.array(reach_);
+  skin_ = r.scalar<double>();
+  allowance_ = r.scalar<double>();
+  theta_at_rebuild_ = r.scalar<double>();
+  max_rho_ = r.scalar<double>();
+  stale_.store(r.scalar<std::uint64_t>(), std::memory_order_relaxed);
+  r.finish();
+  const std::size_t ntri = mesh_->num_triangles();
+  if (offset_.empty() || offset_.back() != ids_.size() || centre0_.size() + 1 != offset_.size() ||
+      reach_.size() != centre0_.size()) {
+    throw InputError("checkpoint: the drum's contact cache is inconsistent");
+  }
+  for (const auto id : ids_) {
+    if (id >= ntri) throw InputError("checkpoint: the drum's contact cache names no triangle");
+  }
+  // The distances from centre0 to the cached triangles, as rebuild() found them (same
+  // arithmetic), and so the nearest-first order (a file of an earlier build may list a
+  // cache in id order).
+  dist_.assign(ids_.size(), 0.0f);
+  std::vector<std::uint32_t> again, ids;
+  std::vector<double> distances;
+  std::vector<float> dist;
+  for (std::size_t i = 0; i < centre0_.size(); ++i) {
+    if (offset_[i + 1] == offset_[i]) continue;
+    // filter_candidates wants ascending ids.
+    again.assign(ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]),
+                 ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i + 1]));
+    std::sort(again.begin(), again.end());
+    bvh_->filter_candidates(centre0_[i], 0.0, std::numeric_limits<double>::max(), again.data(),
+                            again.size(), ids, &distances);
+    if (ids.size() != again.size()) {
+      throw InputError("checkpoint: the drum's contact cache is inconsistent");
+    }
+    dist.clear();
+    again.clear();
+    append_by_distance(ids, distances, again, dist);
+    std::copy(again.begin(), again.end(), ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
+    std::copy(dist.begin(), dist.end(), dist_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
+  }
 }
 
 }  // namespace sagmill::dem

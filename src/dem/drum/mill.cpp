@@ -4,8 +4,10 @@
 #include <cmath>
 #include <sstream>
 
+#include "dem/engine/state_bytes.hpp"
 #include "sagmill/dem/drum/mesh_drum_wall.hpp"
 #include "sagmill/dem/engine/walls.hpp"
+#include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/data_path.hpp"
 #include "sagmill/io/error.hpp"
@@ -694,6 +696,60 @@ ChargeState Mill::charge_state() const {
 
 const TriangleMesh* Mill::mesh() const {
   return mesh_wall_ != nullptr ? &mesh_wall_->mesh() : nullptr;
+}
+
+// --- checkpoint ----------------------------------------------------------------
+
+void Mill::save_state(io::CheckpointFile& f) const {
+  if (!filled_) throw InputError("checkpoint: the mill has not been filled");
+  sim_->save_state(f);
+  f.put_u64("mill.format", detail::kStateFormat);
+  f.put_u64("mill.driven", frame_.mode() == RotatingFrame::Mode::driven ? 1 : 0);
+  f.put_f64("mill.frame.time", frame_.time());
+  f.put_f64("mill.frame.angle", frame_.angle());
+  f.put_f64("mill.frame.omega", frame_.omega());
+  f.put_f64("mill.t0", t0_);
+  f.put_string("mill.fill.method", report_.method);
+  f.put_u64("mill.fill.inserted", report_.inserted);
+  f.put_f64("mill.fill.settle_time_s", report_.settle_time_s);
+  f.put_f64("mill.fill.kinetic_energy_j", report_.kinetic_energy_j);
+  f.put_u64("mill.fill.settled", report_.settled ? 1 : 0);
+  f.put_u64("mill.fill.steps", report_.steps);
+  f.put_u64("mill.stale_total", stale_total_);
+  f.put_u64("mill.queries_total", queries_total_);
+  f.put_u64("mill.stale_rebuilds", stale_rebuilds_);
+  f.put_u64("mill.stale_seen", stale_seen_);
+}
+
+void Mill::restore_state(const io::CheckpointFile& f) {
+  if (filled_) throw InputError("checkpoint: restore into a mill that was already filled");
+  if (!detail::supported_format(f.get_u64("mill.format"))) {
+    throw InputError("checkpoint: mill state format " + std::to_string(f.get_u64("mill.format")) +
+                     " is not one of the supported 1 and " + std::to_string(detail::kStateFormat));
+  }
+  sim_->restore_state(f);
+  const bool driven = f.get_u64("mill.driven") != 0;
+  frame_ = driven ? RotatingFrame() : RotatingFrame(spec_.speed);
+  frame_.set_state(f.get_f64("mill.frame.time"), f.get_f64("mill.frame.angle"),
+                   f.get_f64("mill.frame.omega"));
+  spec_.driven = driven;
+  t0_ = f.get_f64("mill.t0");
+  report_.method = f.get("mill.fill.method");
+  report_.inserted = f.get_u64("mill.fill.inserted");
+  report_.settle_time_s = f.get_f64("mill.fill.settle_time_s");
+  report_.kinetic_energy_j = f.get_f64("mill.fill.kinetic_energy_j");
+  report_.settled = f.get_u64("mill.fill.settled") != 0;
+  report_.steps = f.get_u64("mill.fill.steps");
+  stale_total_ = f.get_u64("mill.stale_total");
+  queries_total_ = f.get_u64("mill.queries_total");
+  stale_rebuilds_ = f.get_u64("mill.stale_rebuilds");
+  stale_seen_ = f.get_u64("mill.stale_seen");
+  if (report_.inserted != sim_->particles().size()) {
+    throw InputError("checkpoint: the charge does not match the configured mill");
+  }
+  plate_omega_ = frame_.omega();  // the cylinder's end plates follow the frame (set each step)
+  filled_ = true;
+  rotating_ = true;
 }
 
 }  // namespace sagmill::dem

@@ -481,4 +481,11 @@ std::size_t NeighborList::bytes() const {
   return b;
 }
 
+void NeighborList::set_reference_positions(std::vector<double> x0, std::vector<double> y0,
+                                           std::vector<double> z0) {
+  x0_ = std::move(x0);
+  y0_ = std::move(y0);
+  z0_ = std::move(z0);
+}
+
 }  // namespace sagmill::dem

@@ -857,4 +857,38 @@ SimulationSettings read_simulation_settings(const io::ConfigSection& s) {
   return out;
 }
 
+void Simulation::check_wall_materials() const {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const int m = walls_[w]->material();
+    if (m < 0 || static_cast<std::size_t>(m) >= materials_.size()) {
+      throw InputError("wall " + std::to_string(w) + ": material id " + std::to_string(m) +
+                       " is not defined");
+    }
+  }
+}
+
+void Simulation::particle_contact_counts(std::vector<std::uint32_t>& out) const {
+  const std::size_t n = p_.size();
+  out.assign(n, 0);
+  if (nl_.offsets.size() == n + 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t s = nl_.offsets[i]; s < nl_.offsets[i + 1]; ++s) {
+        if (nl_.touching[s]) ++out[i], ++out[nl_.neighbors[s]];
+      }
+    }
+  }
+  if (wall_offsets_.size() == n + 1) {
+    for (std::size_t i = 0; i < n; ++i)
+      out[i] += wall_offsets_[i + 1] - wall_offsets_[i];
+  }
+}
+
+void Simulation::take_impacts(std::vector<ImpactEvent>& out) {
+  out.clear();
+  for (auto& chunk : impacts_) {
+    out.insert(out.end(), chunk.begin(), chunk.end());
+    chunk.clear();
+  }
+}
+
 }  // namespace sagmill::dem

@@ -1,108 +1,22 @@
-// Checkpoints of the engine: everything the next step reads, saved as raw bytes so that a
-// restored run continues bit-identically to one that was never stopped. Also the small
-// measurement helpers the probes need (contact counts, impacts), kept here so that the
-// hot-loop file stays as the engine's authors wrote it.
+// Checkpoints of the Simulation: everything the next step reads, saved as raw bytes so that
+// a restored run continues bit-identically to one that was never stopped. The walls'
+// states are saved by each wall (Wall::save_state, beside its class).
 #include <cstring>
-#include <limits>
 #include <sstream>
-#include <type_traits>
 
-#include "dem/engine/parallel.hpp"
-#include "sagmill/dem/drum/mesh_drum_wall.hpp"
-#include "sagmill/dem/drum/mill.hpp"
+#include "dem/engine/state_bytes.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
-#include "sagmill/dem/engine/walls.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/error.hpp"
 
 namespace sagmill::dem {
 
+using detail::get_raw;
+using detail::kStateFormat;
+using detail::put_raw;
+using detail::supported_format;
+
 namespace {
-
-// 2: the neighbour list without its derived reaction index (rebuilt on restore); format 1
-// files, which also hold it, still restore.
-constexpr std::uint64_t kStateFormat = 2;
-bool supported_format(std::uint64_t format) {
-  return format == 1 || format == 2;
-}
-
-template <class C>
-void put_raw(io::CheckpointFile& f, const std::string& name, const C& values) {
-  using T = typename C::value_type;
-  static_assert(std::is_trivially_copyable_v<T>);
-  f.put(name, std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T)));
-}
-
-template <class C>
-void get_raw(const io::CheckpointFile& f, const std::string& name, C& out) {
-  using T = typename C::value_type;
-  static_assert(std::is_trivially_copyable_v<T>);
-  const std::string& bytes = f.get(name);
-  if (bytes.size() % sizeof(T) != 0) {
-    throw InputError("checkpoint: section '" + name + "' has " + std::to_string(bytes.size()) +
-                     " bytes, not a multiple of " + std::to_string(sizeof(T)));
-  }
-  out.resize(bytes.size() / sizeof(T));
-  if (!bytes.empty()) std::memcpy(out.data(), bytes.data(), bytes.size());
-}
-
-// A flat byte string of length-prefixed arrays and scalars (wall states).
-class ByteWriter {
- public:
-  template <class T>
-  void scalar(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    s_.append(reinterpret_cast<const char*>(&v), sizeof(T));
-  }
-  template <class C>
-  void array(const C& values) {
-    using T = typename C::value_type;
-    static_assert(std::is_trivially_copyable_v<T>);
-    scalar(static_cast<std::uint64_t>(values.size()));
-    s_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
-  }
-  std::string str() const { return s_; }
-
- private:
-  std::string s_;
-};
-
-class ByteReader {
- public:
-  ByteReader(const std::string& s, std::string what) : s_(s), what_(std::move(what)) {}
-  template <class T>
-  T scalar() {
-    static_assert(std::is_trivially_copyable_v<T>);
-    need(sizeof(T));
-    T v;
-    std::memcpy(&v, s_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return v;
-  }
-  template <class C>
-  void array(C& out) {
-    using T = typename C::value_type;
-    const auto n = scalar<std::uint64_t>();
-    if (n > (s_.size() - at_) / sizeof(T)) fail();
-    out.resize(n);
-    if (n > 0) std::memcpy(out.data(), s_.data() + at_, n * sizeof(T));
-    at_ += n * sizeof(T);
-  }
-  void finish() const {
-    if (at_ != s_.size()) fail();
-  }
-
- private:
-  void need(std::size_t n) const {
-    if (s_.size() - at_ < n) fail();
-  }
-  [[noreturn]] void fail() const {
-    throw InputError("checkpoint: the state of " + what_ + " is truncated or does not match");
-  }
-  const std::string& s_;
-  std::string what_;
-  std::size_t at_ = 0;
-};
 
 // What the set-up must agree on for a state to be restorable into it. The Verlet skin is
 // not in it: the skin in use travels with the state ("sim.skin").
@@ -140,47 +54,6 @@ void visit_list_arrays(NeighborList& nl, F&& f) {
 }
 
 }  // namespace
-
-void NeighborList::set_reference_positions(std::vector<double> x0, std::vector<double> y0,
-                                           std::vector<double> z0) {
-  x0_ = std::move(x0);
-  y0_ = std::move(y0);
-  z0_ = std::move(z0);
-}
-
-void Simulation::check_wall_materials() const {
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    const int m = walls_[w]->material();
-    if (m < 0 || static_cast<std::size_t>(m) >= materials_.size()) {
-      throw InputError("wall " + std::to_string(w) + ": material id " + std::to_string(m) +
-                       " is not defined");
-    }
-  }
-}
-
-void Simulation::particle_contact_counts(std::vector<std::uint32_t>& out) const {
-  const std::size_t n = p_.size();
-  out.assign(n, 0);
-  if (nl_.offsets.size() == n + 1) {
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t s = nl_.offsets[i]; s < nl_.offsets[i + 1]; ++s) {
-        if (nl_.touching[s]) ++out[i], ++out[nl_.neighbors[s]];
-      }
-    }
-  }
-  if (wall_offsets_.size() == n + 1) {
-    for (std::size_t i = 0; i < n; ++i)
-      out[i] += wall_offsets_[i + 1] - wall_offsets_[i];
-  }
-}
-
-void Simulation::take_impacts(std::vector<ImpactEvent>& out) {
-  out.clear();
-  for (auto& chunk : impacts_) {
-    out.insert(out.end(), chunk.begin(), chunk.end());
-    chunk.clear();
-  }
-}
 
 void Simulation::save_state(io::CheckpointFile& f) const {
   if (!initialized_) throw InputError("checkpoint: the simulation has not been initialised");
@@ -305,146 +178,6 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
   update_wall_reach();
   pack_all();  // the force pass sizes its per-thread scratch itself
   initialized_ = true;
-}
-
-// --- wall states --------------------------------------------------------------------------
-
-std::string CylinderWall::save_state() const {
-  ByteWriter w;
-  w.scalar(omega_);
-  return w.str();
-}
-
-void CylinderWall::restore_state(const std::string& bytes) {
-  ByteReader r(bytes, "a cylinder wall");
-  omega_ = r.scalar<double>();
-  r.finish();
-}
-
-std::string MeshDrumWall::save_state() const {
-  ByteWriter w;
-  w.scalar(static_cast<std::uint8_t>(motion_.mode() == RotatingFrame::Mode::driven));
-  w.scalar(motion_.time());
-  w.scalar(motion_.angle());
-  w.scalar(motion_.omega());
-  w.array(offset_);
-  w.array(ids_);
-  w.array(centre0_);
-  w.array(reach_);
-  w.scalar(skin_);
-  w.scalar(allowance_);
-  w.scalar(theta_at_rebuild_);
-  w.scalar(max_rho_);
-  w.scalar(static_cast<std::uint64_t>(stale_queries()));
-  return w.str();
-}
-
-void MeshDrumWall::restore_state(const std::string& bytes) {
-  ByteReader r(bytes, "the drum mesh wall");
-  const bool driven = r.scalar<std::uint8_t>() != 0;
-  if (driven != (motion_.mode() == RotatingFrame::Mode::driven)) {
-    throw InputError("checkpoint: the drum's motion mode differs from the configured one");
-  }
-  const double t = r.scalar<double>();
-  const double theta = r.scalar<double>();
-  const double omega = r.scalar<double>();
-  motion_.set_state(t, theta, omega);
-  r.array(offset_);
-  r.array(ids_);
-  r.array(centre0_);
-  r.array(reach_);
-  skin_ = r.scalar<double>();
-  allowance_ = r.scalar<double>();
-  theta_at_rebuild_ = r.scalar<double>();
-  max_rho_ = r.scalar<double>();
-  stale_.store(r.scalar<std::uint64_t>(), std::memory_order_relaxed);
-  r.finish();
-  const std::size_t ntri = mesh_->num_triangles();
-  if (offset_.empty() || offset_.back() != ids_.size() || centre0_.size() + 1 != offset_.size() ||
-      reach_.size() != centre0_.size()) {
-    throw InputError("checkpoint: the drum's contact cache is inconsistent");
-  }
-  for (const auto id : ids_) {
-    if (id >= ntri) throw InputError("checkpoint: the drum's contact cache names no triangle");
-  }
-  // The distances from centre0 to the cached triangles, as rebuild() found them (same
-  // arithmetic), and so the nearest-first order (a file of an earlier build may list a
-  // cache in id order).
-  dist_.assign(ids_.size(), 0.0f);
-  std::vector<std::uint32_t> again, ids;
-  std::vector<double> distances;
-  std::vector<float> dist;
-  for (std::size_t i = 0; i < centre0_.size(); ++i) {
-    if (offset_[i + 1] == offset_[i]) continue;
-    // filter_candidates wants ascending ids.
-    again.assign(ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]),
-                 ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i + 1]));
-    std::sort(again.begin(), again.end());
-    bvh_->filter_candidates(centre0_[i], 0.0, std::numeric_limits<double>::max(), again.data(),
-                            again.size(), ids, &distances);
-    if (ids.size() != again.size()) {
-      throw InputError("checkpoint: the drum's contact cache is inconsistent");
-    }
-    dist.clear();
-    again.clear();
-    append_by_distance(ids, distances, again, dist);
-    std::copy(again.begin(), again.end(), ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
-    std::copy(dist.begin(), dist.end(), dist_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
-  }
-}
-
-// --- the mill ---------------------------------------------------------------------------------
-
-void Mill::save_state(io::CheckpointFile& f) const {
-  if (!filled_) throw InputError("checkpoint: the mill has not been filled");
-  sim_->save_state(f);
-  f.put_u64("mill.format", kStateFormat);
-  f.put_u64("mill.driven", frame_.mode() == RotatingFrame::Mode::driven ? 1 : 0);
-  f.put_f64("mill.frame.time", frame_.time());
-  f.put_f64("mill.frame.angle", frame_.angle());
-  f.put_f64("mill.frame.omega", frame_.omega());
-  f.put_f64("mill.t0", t0_);
-  f.put_string("mill.fill.method", report_.method);
-  f.put_u64("mill.fill.inserted", report_.inserted);
-  f.put_f64("mill.fill.settle_time_s", report_.settle_time_s);
-  f.put_f64("mill.fill.kinetic_energy_j", report_.kinetic_energy_j);
-  f.put_u64("mill.fill.settled", report_.settled ? 1 : 0);
-  f.put_u64("mill.fill.steps", report_.steps);
-  f.put_u64("mill.stale_total", stale_total_);
-  f.put_u64("mill.queries_total", queries_total_);
-  f.put_u64("mill.stale_rebuilds", stale_rebuilds_);
-  f.put_u64("mill.stale_seen", stale_seen_);
-}
-
-void Mill::restore_state(const io::CheckpointFile& f) {
-  if (filled_) throw InputError("checkpoint: restore into a mill that was already filled");
-  if (!supported_format(f.get_u64("mill.format"))) {
-    throw InputError("checkpoint: mill state format " + std::to_string(f.get_u64("mill.format")) +
-                     " is not one of the supported 1 and " + std::to_string(kStateFormat));
-  }
-  sim_->restore_state(f);
-  const bool driven = f.get_u64("mill.driven") != 0;
-  frame_ = driven ? RotatingFrame() : RotatingFrame(spec_.speed);
-  frame_.set_state(f.get_f64("mill.frame.time"), f.get_f64("mill.frame.angle"),
-                   f.get_f64("mill.frame.omega"));
-  spec_.driven = driven;
-  t0_ = f.get_f64("mill.t0");
-  report_.method = f.get("mill.fill.method");
-  report_.inserted = f.get_u64("mill.fill.inserted");
-  report_.settle_time_s = f.get_f64("mill.fill.settle_time_s");
-  report_.kinetic_energy_j = f.get_f64("mill.fill.kinetic_energy_j");
-  report_.settled = f.get_u64("mill.fill.settled") != 0;
-  report_.steps = f.get_u64("mill.fill.steps");
-  stale_total_ = f.get_u64("mill.stale_total");
-  queries_total_ = f.get_u64("mill.queries_total");
-  stale_rebuilds_ = f.get_u64("mill.stale_rebuilds");
-  stale_seen_ = f.get_u64("mill.stale_seen");
-  if (report_.inserted != sim_->particles().size()) {
-    throw InputError("checkpoint: the charge does not match the configured mill");
-  }
-  plate_omega_ = frame_.omega();  // the cylinder's end plates follow the frame (set each step)
-  filled_ = true;
-  rotating_ = true;
 }
 
 }  // namespace sagmill::dem

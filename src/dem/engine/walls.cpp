@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/engine/state_bytes.hpp"
 #include "sagmill/io/error.hpp"
 
 namespace sagmill::dem {
@@ -106,6 +107,20 @@ void CylinderWall::mark_reachable(std::size_t n, const double* x, const double* 
     if (inner > 0.0 && x[i] * x[i] + y[i] * y[i] <= inner * inner) continue;
     reach[i] = 1;
   }
+}
+
+// --- checkpoint ----------------------------------------------------------------
+
+std::string CylinderWall::save_state() const {
+  detail::ByteWriter w;
+  w.scalar(omega_);
+  return w.str();
+}
+
+void CylinderWall::restore_state(const std::string& bytes) {
+  detail::ByteReader r(bytes, "a cylinder wall");
+  omega_ = r.scalar<double>();
+  r.finish();
 }
 
 }  // namespace sagmill::dem
