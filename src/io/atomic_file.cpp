@@ -30,14 +30,20 @@ std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   if (path.empty()) throw std::runtime_error("write_file_atomically: empty path");
+  // Every failure names the file the caller meant (not only its temporary) and the reason.
+  const auto fail = [&path](const std::string& why) {
+    throw std::runtime_error("cannot write " + path.string() + ": " + why);
+  };
   const auto parent = path.parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent);
+  if (!parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    if (ec) fail("cannot create its folder " + parent.string() + ": " + ec.message());
+  }
   const auto tmp = temporary_sibling(path);
 
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    throw std::runtime_error("cannot create " + tmp.string() + ": " + errno_text());
-  }
+  if (fd < 0) fail("cannot create the temporary file " + tmp.string() + ": " + errno_text());
   const char* data = content.data();
   std::size_t left = content.size();
   while (left > 0) {
@@ -47,7 +53,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
       const std::string why = errno_text();
       ::close(fd);
       ::unlink(tmp.c_str());
-      throw std::runtime_error("cannot write " + tmp.string() + ": " + why);
+      fail(why + " (the file is left as it was)");
     }
     data += n;
     left -= static_cast<std::size_t>(n);
@@ -55,12 +61,12 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const std::string why = errno_text();
     ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot flush " + tmp.string() + ": " + why);
+    fail("cannot flush it to disk: " + why + " (the file is left as it was)");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = errno_text();
     ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string() + ": " + why);
+    fail("cannot rename " + tmp.string() + " over it: " + why);
   }
   // Make the rename itself durable: a crash right after must not lose the file.
   const std::string dir = parent.empty() ? std::string(".") : parent.string();
@@ -73,14 +79,20 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(path.string() + ": no such file");
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(status)) {
+    throw InputError(path.string() + ": is a directory, not a file");
+  }
+  if (!std::filesystem::exists(status)) throw InputError(path.string() + ": no such file");
+  if (!std::filesystem::is_regular_file(status)) {
+    throw InputError(path.string() + ": not a regular file");
   }
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(path.string() + ": cannot read size: " + ec.message());
   if (size > max_bytes) {
     throw InputError(path.string() + ": file is " + std::to_string(size) +
-                     " bytes, more than the allowed " + std::to_string(max_bytes));
+                     " bytes, more than the " + std::to_string(max_bytes) +
+                     " bytes this reader accepts (a limit on untrusted input, docs/security.md)");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open for reading");
