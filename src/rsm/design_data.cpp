@@ -1,6 +1,7 @@
 #include "sagmill/rsm/design_data.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -38,6 +39,7 @@ DesignData design_from_table(const io::CsvTable& table, const std::vector<std::s
   std::set<std::string> names;
   for (const auto& f : factors) {
     if (f.empty()) throw InputError("an empty factor name in the factor list");
+    check_factor_name(f);
     if (!names.insert(f).second) throw InputError("factor '" + f + "' is listed twice");
   }
   if (names.count(response)) {
@@ -80,6 +82,11 @@ DesignData design_from_table(const io::CsvTable& table, const std::vector<std::s
   }
   for (Eigen::Index j = 0; j < k; ++j) {
     Factor f{factors[static_cast<std::size_t>(j)], d.x.col(j).minCoeff(), d.x.col(j).maxCoeff()};
+    if (!std::isfinite(f.high - f.low)) {
+      throw InputError(table.source + ": factor '" + f.name + "' spans " +
+                       io::format_double(f.low) + " to " + io::format_double(f.high) +
+                       ", a range that overflows a double; rescale the column (another unit)");
+    }
     if (!(f.high > f.low)) {
       throw InputError(table.source + ": factor '" + f.name + "' is constant (" +
                        io::format_double(f.low) + " in all " + std::to_string(n) +

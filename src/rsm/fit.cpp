@@ -167,6 +167,15 @@ ResponseSurfaceFit fit_response_surface(const DesignData& data, ModelOrder order
   fit.residual = {"Residual", "", fit.residuals.squaredNorm(), df_res, {}, {}};
   fit.model = {"Model", "", (fit.fitted.array() - mean).square().sum(), static_cast<int>(p) - 1,
                {},      {}};
+  // Numbers that overflow a double (data near ±1e308) make every statistic inf or NaN: a
+  // model of nulls must never be written as if it were a fit.
+  if (!std::isfinite(fit.cor_total.ss) || !std::isfinite(fit.residual.ss) ||
+      !std::isfinite(fit.model.ss) || !beta.allFinite()) {
+    throw InputError(data.source + ": the response values (from " +
+                     io::format_double(data.y.minCoeff()) + " to " +
+                     io::format_double(data.y.maxCoeff()) +
+                     ") overflow the fit's sums of squares; rescale the response (another unit)");
+  }
   const double ms_res = df_res > 0 ? fit.residual.ss / df_res : NAN;
   set_f_test(fit.model, ms_res, df_res);
 
@@ -194,6 +203,11 @@ ResponseSurfaceFit fit_response_surface(const DesignData& data, ModelOrder order
   // The same polynomial in actual units: β_a = T β_c, Cov_a = T Cov_c Tᵀ.
   fit.coded_to_actual = coded_to_actual(fit.terms, data.factors);
   const Eigen::VectorXd beta_actual = fit.coded_to_actual * beta;
+  if (!beta_actual.allFinite()) {
+    throw InputError(data.source +
+                     ": the coefficients in actual units overflow a double (factor values far "
+                     "from zero against their range); rescale the factors (another unit)");
+  }
   const Eigen::MatrixXd cov_actual =
       fit.coded_to_actual * fit.xtx_inverse * fit.coded_to_actual.transpose();
   for (std::size_t t = 0; t < p; ++t) {

@@ -45,7 +45,12 @@ ModelPrediction predict_with_interval(const ResponseModel& model,
         "coefficients only, as the paper's Eq. 13 does)";
     return out;
   }
-  const int df = doc["residual"]["df"].get<int>();
+  const auto& df_json = doc["residual"]["df"];
+  if (!df_json.is_number_integer() || df_json.get<long long>() > (1ll << 30)) {
+    out.interval_note = "no interval: the model file's residual df is not a whole number";
+    return out;
+  }
+  const int df = static_cast<int>(df_json.get<long long>());
   if (df <= 0) {
     out.interval_note = "no interval: the fit had no residual degrees of freedom";
     return out;
@@ -55,12 +60,16 @@ ModelPrediction predict_with_interval(const ResponseModel& model,
       !cov["xtx_inverse"].is_array()) {
     throw InputError("model file: 'covariance' needs arrays 'terms' and 'xtx_inverse'");
   }
+  if (cov["terms"].size() != model.terms.size()) {
+    throw InputError("model file: 'covariance.terms' lists " + std::to_string(cov["terms"].size()) +
+                     " terms, the model has " + std::to_string(model.terms.size()));
+  }
   const auto p = static_cast<Eigen::Index>(cov["terms"].size());
-  Eigen::MatrixXd c(p, p);
   if (static_cast<Eigen::Index>(cov["xtx_inverse"].size()) != p) {
     throw InputError("model file: 'covariance.xtx_inverse' must be " + std::to_string(p) + " × " +
                      std::to_string(p));
   }
+  Eigen::MatrixXd c(p, p);
   for (Eigen::Index i = 0; i < p; ++i) {
     const auto& row = cov["xtx_inverse"][static_cast<std::size_t>(i)];
     if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != p) {
@@ -84,7 +93,15 @@ ModelPrediction predict_with_interval(const ResponseModel& model,
     terms.push_back(parse_term(key.get<std::string>(), model.factors).powers);
   }
   const double ms = doc["residual"]["ss"].get<double>() / df;
-  out.interval = interval_at(out.value, term_vector(z, terms), c, ms, df, level);
+  const Interval iv = interval_at(out.value, term_vector(z, terms), c, ms, df, level);
+  if (!std::isfinite(iv.ci_low) || !std::isfinite(iv.ci_high) || !std::isfinite(iv.pi_low) ||
+      !std::isfinite(iv.pi_high) || !std::isfinite(iv.se_fit)) {
+    out.interval_note =
+        "no interval: it is not finite at this point (a negative or overflowing variance in "
+        "the model file's covariance and residual)";
+    return out;
+  }
+  out.interval = iv;
   return out;
 }
 

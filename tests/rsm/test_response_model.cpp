@@ -48,14 +48,104 @@ TEST(ResponseModel, MalformedFilesAreRejected) {
     sagmill::io::write_file_atomically(dir / "m.json", text);
     return dir / "m.json";
   };
+  const std::string head =
+      "{\"format\": \"sagmill-rsm-model\", \"format_version\": 1, \"model_order\": \"linear\", ";
   EXPECT_THROW(load_model(write("{not json")), sagmill::InputError);
-  EXPECT_THROW(load_model(write("{\"coefficients\": {\"intercept\": 1}}")), sagmill::InputError);
-  EXPECT_THROW(load_model(write("{\"factors\": [{\"name\": \"a\", \"low\": 1, \"high\": 0}],"
-                                " \"coefficients\": {\"a\": 1}}")),
+  EXPECT_THROW(load_model(write(head + "\"coefficients\": {\"intercept\": 1}}")),
                sagmill::InputError);
-  EXPECT_THROW(load_model(write("{\"factors\": [{\"name\": \"a\", \"low\": 0, \"high\": 1}],"
-                                " \"coefficients\": {\"z\": 1}}")),
+  EXPECT_THROW(load_model(write(head + "\"factors\": [{\"name\": \"a\", \"low\": 1, \"high\": 0}],"
+                                       " \"coefficients\": {\"intercept\": 0, \"a\": 1}}")),
                sagmill::InputError);
+  EXPECT_THROW(load_model(write(head + "\"factors\": [{\"name\": \"a\", \"low\": 0, \"high\": 1}],"
+                                       " \"coefficients\": {\"intercept\": 0, \"z\": 1}}")),
+               sagmill::InputError);
+  // The smallest valid file reads.
+  EXPECT_NO_THROW(load_model(write(head + "\"factors\": [{\"name\": \"a\", \"low\": 0, "
+                                          "\"high\": 1}], \"coefficients\": {\"intercept\": 0, "
+                                          "\"a\": 1}}")));
+}
+
+// --- untrusted model files (issue 18) ---------------------------------------------------------
+
+std::string eq13_text() {
+  return sagmill::io::read_file(sagmill::test::data_path("models/paper-eq13.json"));
+}
+
+std::string error_for(const std::string& text) {
+  return sagmill::test::error_of([&] { sagmill::rsm::parse_model(text, "m.json"); });
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+TEST(ModelFile, AnotherFormatOrVersionIsRefused) {
+  const std::string t = eq13_text();
+  EXPECT_EQ(error_for(t), "");
+  EXPECT_NE(error_for(replaced(t, "\"sagmill-rsm-model\"", "\"x\"")).find("'format'"),
+            std::string::npos);
+  EXPECT_NE(error_for(replaced(t, "\"format_version\": 1", "\"format_version\": 2"))
+                .find("this build reads version 1"),
+            std::string::npos);
+  EXPECT_NE(error_for(replaced(t, "\"format_version\": 1,", "")).find("format_version"),
+            std::string::npos);
+  EXPECT_NE(error_for(replaced(t, "\"format_version\": 1", "\"format_version\": 1.5"))
+                .find("format_version"),
+            std::string::npos);
+}
+
+TEST(ModelFile, ADuplicateKeyAnywhereIsRefused) {
+  const std::string t = eq13_text();
+  EXPECT_NE(error_for(replaced(t, "\"intercept\": 1.52698,",
+                               "\"intercept\": 1.52698, "
+                               "\"intercept\": 2,"))
+                .find("duplicate key 'intercept'"),
+            std::string::npos);
+  EXPECT_NE(error_for(replaced(t, "\"low\": 50.0,", "\"low\": 50.0, \"low\": 40.0,"))
+                .find("duplicate key 'low'"),
+            std::string::npos);
+  // The same name in two different objects is fine.
+  EXPECT_EQ(
+      error_for(replaced(t, "\"model_order\"", "\"extra\": {\"factors\": 1}, \"model_order\"")),
+      "");
+}
+
+TEST(ModelFile, EveryTermOfTheOrderExactlyOnce) {
+  const std::string t = eq13_text();
+  EXPECT_NE(error_for(replaced(t, "\"number^2\": -3.79146e-10,", ""))
+                .find("the term 'number^2' of a quadratic model is missing"),
+            std::string::npos);
+  EXPECT_NE(error_for(replaced(t, "\"size_mm*number\"", "\"number*size_mm*size_mm\""))
+                .find("not a term of a quadratic model"),
+            std::string::npos);
+  EXPECT_NE(error_for(replaced(t, "\"size_mm*number\": 2.2246e-8,",
+                               "\"size_mm*number\": 2.2246e-8, \"number*size_mm\": 1,"))
+                .find("are the same term"),
+            std::string::npos);
+  EXPECT_NE(error_for(replaced(t, "\"quadratic\"", "\"linear\"")).find("not a term of a linear"),
+            std::string::npos);
+  EXPECT_NE(error_for(replaced(t, "\"model_order\": \"quadratic\",", "")).find("model_order"),
+            std::string::npos);
+  EXPECT_NE(error_for(replaced(t, "\"number^2\"", "\"number^99999999999\"")).find("exponent"),
+            std::string::npos);
+}
+
+TEST(ModelFile, FactorNamesThatBreakTermKeysAreRefused) {
+  for (const std::string name : {"u^2", "a*b", "intercept", ""}) {
+    EXPECT_THROW(sagmill::rsm::check_factor_name(name), sagmill::InputError) << name;
+  }
+  EXPECT_NO_THROW(sagmill::rsm::check_factor_name("size_mm"));
+  const std::string t = eq13_text();
+  EXPECT_NE(error_for(replaced(t, "{\"name\": \"number\"", "{\"name\": \"size_mm\"")).find("twice"),
+            std::string::npos);
+}
+
+TEST(ModelFile, APredictionThatOverflowsIsRefused) {
+  const auto m = sagmill::rsm::parse_model(eq13_text(), "eq13");
+  EXPECT_THROW(m.predict({{"number", 1e300}, {"size_mm", 60.0}}), sagmill::InputError);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -43,11 +44,30 @@ struct ResponseModel {
 };
 
 /// Parses a term key against the factor names ("intercept", "number", "size_mm*number",
-/// "number^2"); InputError for an unknown factor or malformed key.
+/// "number^2"); InputError for an unknown factor or malformed key (exponents 1…kMaxPower).
 Term parse_term(const std::string& key, const std::vector<Factor>& factors);
 
-/// Reads a model from its JSON document; `source` names it in error messages.
+/// The model file's format name and the one version this build reads.
+inline constexpr const char* kModelFormat = "sagmill-rsm-model";
+inline constexpr int kModelFormatVersion = 1;
+/// Limits on an untrusted model file (docs/security.md): factors, the exponent of a term.
+inline constexpr std::size_t kMaxFactors = 32;
+inline constexpr int kMaxPower = 2;
+
+/// InputError unless `name` can be a factor of a model file: not empty, no '*' or '^' (they
+/// build the term keys a*b, a^2) nor surrounding spaces, and not "intercept".
+void check_factor_name(const std::string& name);
+
+/// Reads a model from its JSON document; `source` names it in error messages. Refused: another
+/// `format` than kModelFormat or `format_version` than kModelFormatVersion; factors without a
+/// unique valid name and finite low < high; a `model_order` (linear, 2fi, quadratic) whose
+/// terms are not exactly the keys of `coefficients` (a term missing, extra or given twice);
+/// a coefficient that is not a finite number.
 ResponseModel model_from_json(const nlohmann::json& document, const std::string& source);
+
+/// Parses a model file's text: JSON with no key repeated in any object (the parser would keep
+/// one silently), then model_from_json. InputError naming `source` and the problem.
+ResponseModel parse_model(std::string_view text, const std::string& source);
 
 /// Reads a model file (size-limited). InputError naming the file and the problem.
 ResponseModel load_model(const std::filesystem::path& path);
