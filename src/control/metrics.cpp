@@ -9,105 +9,116 @@ namespace sagmill::control {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// First index i in [begin, end) after which every sample up to end stays within band;
-// end when the last sample is outside.
-std::size_t stays_inside_from(const TimeSeries& s, std::size_t begin, std::size_t end,
-                              double band) {
-  std::size_t from = begin;
-  for (std::size_t i = begin; i < end; ++i) {
-    if (std::abs(s.speed[i] - s.target[i]) > band) from = i + 1;
-  }
-  return from;
-}
-
 nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 }  // namespace
 
-Metrics compute_metrics(const TimeSeries& s, const MetricsOptions& o) {
-  Metrics m;
-  const std::size_t n = s.size();
-  if (n < 2) return m;
-  const double t_end = s.t.back();
-  const double w0 = s.target.front();
-  const double start = s.speed.front();
-  const double change = w0 - start;
-  const double dir = change >= 0.0 ? 1.0 : -1.0;
+MetricsAccumulator::MetricsAccumulator(const MetricsOptions& options, double end_time_s)
+    : o_(options),
+      t_end_(end_time_s),
+      wmin_(INFINITY),
+      wmax_(-INFINITY),
+      imin_(INFINITY),
+      imax_(-INFINITY) {}
 
-  // The transient window ends at the disturbance.
-  std::size_t end = n;
-  if (o.disturbance_time_s >= 0.0) {
-    end = static_cast<std::size_t>(std::lower_bound(s.t.begin(), s.t.end(), o.disturbance_time_s) -
-                                   s.t.begin());
+void MetricsAccumulator::add(double t, double speed, double target, double iq) {
+  if (n_ == 0) {
+    w0_ = target;
+    start_ = speed;
+    change_ = w0_ - start_;
+    dir_ = change_ >= 0.0 ? 1.0 : -1.0;
+    band_ = o_.band_fraction * std::abs(w0_);
+    rband_ = o_.recovery_band_fraction * std::abs(w0_);
+    rising_ = std::abs(change_) > band_;
   }
-  const double band = o.band_fraction * std::abs(w0);
-
-  // Rise time 10 % -> 90 % of the change.
-  m.rise_time_s = kNaN;
-  if (std::abs(change) > band) {
-    double t10 = kNaN, t90 = kNaN;
-    for (std::size_t i = 0; i < end; ++i) {
-      const double f = (s.speed[i] - start) / change;
-      if (std::isnan(t10) && f >= 0.1) t10 = s.t[i];
-      if (std::isnan(t90) && f >= 0.9) {
-        t90 = s.t[i];
-        break;
+  const double e = target - speed;
+  // The transient window ends at the disturbance (the first sample at or after it).
+  const bool transient = !(o_.disturbance_time_s >= 0.0) || t < o_.disturbance_time_s;
+  if (transient) {
+    if (rising_ && !have90_) {
+      const double f = (speed - start_) / change_;
+      if (!have10_ && f >= 0.1) {
+        t10_ = t;
+        have10_ = true;
+      }
+      if (f >= 0.9) {
+        t90_ = t;
+        have90_ = true;
       }
     }
-    m.rise_time_s = t90 - t10;
+    if (std::abs(speed - target) > band_) {
+      settle_pending_ = true;
+    } else if (settle_pending_) {
+      settled_t_ = t;
+      settle_pending_ = false;
+    }
+    beyond_ = std::max(beyond_, dir_ * (speed - w0_));
+  } else {
+    const double d = std::abs(speed - target);
+    dip_ = std::max(dip_, d);
+    if (d > rband_) {
+      back_pending_ = true;
+    } else if (back_pending_) {
+      back_t_ = t;
+      back_index_ = post_;
+      back_pending_ = false;
+    }
+    ++post_;
   }
-  // Settling time and overshoot over the transient window.
-  const std::size_t settled = stays_inside_from(s, 0, end, band);
-  m.settling_time_s = settled < end ? s.t[settled] : kNaN;
-  double beyond = 0.0;
-  for (std::size_t i = 0; i < end; ++i)
-    beyond = std::max(beyond, dir * (s.speed[i] - w0));
-  m.overshoot_pct = std::abs(change) > 0.0 ? 100.0 * beyond / std::abs(change) : 0.0;
-
-  // Steady window: the last steady_window_s of the run.
-  const double t_steady = t_end - o.steady_window_s;
-  double sum_e = 0.0, wmin = INFINITY, wmax = -INFINITY, imin = INFINITY, imax = -INFINITY;
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (s.t[i] < t_steady) continue;
-    sum_e += s.target[i] - s.speed[i];
-    wmin = std::min(wmin, s.speed[i]);
-    wmax = std::max(wmax, s.speed[i]);
-    imin = std::min(imin, s.iq[i]);
-    imax = std::max(imax, s.iq[i]);
-    ++count;
+  if (t >= t_end_ - o_.steady_window_s) {
+    sum_e_ += e;
+    wmin_ = std::min(wmin_, speed);
+    wmax_ = std::max(wmax_, speed);
+    imin_ = std::min(imin_, iq);
+    imax_ = std::max(imax_, iq);
+    ++count_;
   }
-  m.steady_state_error = count ? sum_e / static_cast<double>(count) : kNaN;
-  m.chattering_pp = count ? wmax - wmin : kNaN;
-  m.iq_ripple_pp = count ? imax - imin : kNaN;
-
-  // Integral criteria (trapezoid rule) over the whole run.
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    const double dt = s.t[i + 1] - s.t[i];
-    const double e0 = s.target[i] - s.speed[i], e1 = s.target[i + 1] - s.speed[i + 1];
-    m.iae += 0.5 * dt * (std::abs(e0) + std::abs(e1));
-    m.ise += 0.5 * dt * (e0 * e0 + e1 * e1);
-    m.itae += 0.5 * dt * (s.t[i] * std::abs(e0) + s.t[i + 1] * std::abs(e1));
-    m.control_effort += 0.5 * dt * (s.iq[i] * s.iq[i] + s.iq[i + 1] * s.iq[i + 1]);
+  if (n_ > 0) {
+    const double dt = t - prev_t_;
+    iae_ += 0.5 * dt * (std::abs(prev_e_) + std::abs(e));
+    ise_ += 0.5 * dt * (prev_e_ * prev_e_ + e * e);
+    itae_ += 0.5 * dt * (prev_t_ * std::abs(prev_e_) + t * std::abs(e));
+    effort_ += 0.5 * dt * (prev_iq_ * prev_iq_ + iq * iq);
   }
-  for (double v : s.iq)
-    m.peak_iq = std::max(m.peak_iq, std::abs(v));
+  peak_iq_ = std::max(peak_iq_, std::abs(iq));
+  prev_t_ = t;
+  prev_e_ = e;
+  prev_iq_ = iq;
+  ++n_;
+}
 
-  // Recovery after the disturbance.
+Metrics MetricsAccumulator::result() const {
+  Metrics m;
+  if (n_ < 2) return m;
+  m.rise_time_s = kNaN;
+  if (rising_) m.rise_time_s = (have90_ ? t90_ : kNaN) - (have10_ ? t10_ : kNaN);
+  m.settling_time_s = settle_pending_ ? kNaN : settled_t_;
+  m.overshoot_pct = std::abs(change_) > 0.0 ? 100.0 * beyond_ / std::abs(change_) : 0.0;
+  m.steady_state_error = count_ ? sum_e_ / static_cast<double>(count_) : kNaN;
+  m.chattering_pp = count_ ? wmax_ - wmin_ : kNaN;
+  m.iq_ripple_pp = count_ ? imax_ - imin_ : kNaN;
+  m.iae = iae_;
+  m.ise = ise_;
+  m.itae = itae_;
+  m.control_effort = effort_;
+  m.peak_iq = peak_iq_;
   m.recovery_time_s = kNaN;
   m.disturbance_dip = kNaN;
-  if (o.disturbance_time_s >= 0.0 && end < n) {
-    const double rband = o.recovery_band_fraction * std::abs(w0);
-    double dip = 0.0;
-    for (std::size_t i = end; i < n; ++i)
-      dip = std::max(dip, std::abs(s.speed[i] - s.target[i]));
-    m.disturbance_dip = dip;
-    const std::size_t back = stays_inside_from(s, end, n, rband);
-    if (back < n) m.recovery_time_s = s.t[back] - o.disturbance_time_s;
-    if (back == end) m.recovery_time_s = 0.0;
+  if (o_.disturbance_time_s >= 0.0 && post_ > 0) {
+    m.disturbance_dip = dip_;
+    if (!back_pending_) m.recovery_time_s = back_t_ - o_.disturbance_time_s;
+    if (!back_pending_ && back_index_ == 0) m.recovery_time_s = 0.0;
   }
   return m;
+}
+
+Metrics compute_metrics(const TimeSeries& s, const MetricsOptions& o) {
+  if (s.size() < 2) return Metrics{};
+  MetricsAccumulator acc(o, s.t.back());
+  for (std::size_t i = 0; i < s.size(); ++i)
+    acc.add(s.t[i], s.speed[i], s.target[i], s.iq[i]);
+  return acc.result();
 }
 
 nlohmann::json metrics_json(const Metrics& m) {

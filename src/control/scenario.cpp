@@ -109,6 +109,13 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
   sc.source = path;
   const auto meta = root.section("scenario");
   sc.name = meta.get_string("name", path.stem().string());
+  // The name names the output files (<name>_<controller>.csv in --out): never a path.
+  if (sc.name.empty() || sc.name.find('/') != std::string::npos || sc.name.front() == '.' ||
+      sc.name.find('\0') != std::string::npos) {
+    throw InputError(meta.where("name") + ": \"" + sc.name +
+                     "\" cannot name output files (<name>_<controller>.csv): it must not be empty, "
+                     "hold '/' or start with '.'");
+  }
   sc.description = meta.get_string("description", "");
   auto& setup = sc.setup;
   setup.duration_s = meta.get_double("duration_s", 2.0, Range::positive());

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
+#include "sagmill/control/metrics.hpp"
 #include "sagmill/io/error.hpp"
 
 namespace sagmill::control {
@@ -101,8 +103,12 @@ void reserve(TimeSeries& s, std::size_t n) {
 
 }  // namespace
 
-SimulationResult simulate(const SimulationSetup& setup) {
+SimulationResult simulate(const SimulationSetup& setup, const SimulationOptions& options) {
   setup.validate();
+  if (options.max_trace_rows == 1) {
+    throw InputError("a trace of " + std::to_string(options.max_trace_rows) +
+                     " row cannot hold the first and the last sample (use 0 or >= 2)");
+  }
   const auto t_start = std::chrono::steady_clock::now();
 
   const MotorParams& m = setup.motor;
@@ -126,7 +132,16 @@ SimulationResult simulate(const SimulationSetup& setup) {
 
   SimulationResult result;
   TimeSeries& s = result.series;
-  reserve(s, n_samples + 1);
+  // Rows 0, k, 2k, … and the last: at most max_trace_rows (n / (rows − 1) rounded up).
+  const std::size_t rows_max = options.max_trace_rows;
+  const std::size_t stride =
+      rows_max >= 2 && n_samples + 1 > rows_max ? (n_samples + rows_max - 2) / (rows_max - 1) : 1;
+  result.trace_stride = stride;
+  reserve(s, n_samples / stride + 2);
+  std::optional<MetricsAccumulator> metrics;
+  if (options.metrics) {
+    metrics.emplace(*options.metrics, static_cast<double>(n_samples) * ts);
+  }
   const std::size_t iw = speed_index(mode);
   PlantInput input;
   input.mode = mode;
@@ -147,24 +162,29 @@ SimulationResult simulate(const SimulationSetup& setup) {
         current_ctl.update(iq_ref, id, iq, wm, &input.vd, &input.vq);
       }
     }
-    s.t.push_back(t);
-    s.speed.push_back(w);
-    s.target.push_back(setup.target_speed);
-    s.omega_m.push_back(wm);
-    s.iq_ref.push_back(speed_ctl.trace().output);
-    s.id.push_back(id);
-    s.iq.push_back(iq);
-    s.torque_e.push_back(electromagnetic_torque(m, iq));
-    s.torque_load.push_back(setup.load.torque(t, wm));
-    s.surface.push_back(speed_ctl.trace().surface);
-    s.vd.push_back(input.vd);
-    s.vq.push_back(input.vq);
+    if (metrics) metrics->add(t, w, setup.target_speed, iq);
+    if (k % stride == 0 || k == n_samples) {
+      s.t.push_back(t);
+      s.speed.push_back(w);
+      s.target.push_back(setup.target_speed);
+      s.omega_m.push_back(wm);
+      s.iq_ref.push_back(speed_ctl.trace().output);
+      s.id.push_back(id);
+      s.iq.push_back(iq);
+      s.torque_e.push_back(electromagnetic_torque(m, iq));
+      s.torque_load.push_back(setup.load.torque(t, wm));
+      s.surface.push_back(speed_ctl.trace().surface);
+      s.vd.push_back(input.vd);
+      s.vq.push_back(input.vq);
+    }
+    if (options.progress) options.progress(t, setup.duration_s);
     if (k == n_samples) break;
     plant.set_input(input);
     plant.advance(static_cast<double>(k + 1) * ts);
   }
   result.stats = plant.stats();
   result.samples = n_samples;
+  if (metrics) result.metrics = std::make_shared<const Metrics>(metrics->result());
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return result;

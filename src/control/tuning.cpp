@@ -37,7 +37,10 @@ SmcGains gains_from(const double* x, const SmcGains& base) {
 Metrics run_with(const SimulationSetup& setup, const MetricsOptions& metrics, const SmcGains& g) {
   SimulationSetup s = setup;
   s.controller.smc = g;
-  return compute_metrics(simulate(s).series, metrics);
+  SimulationOptions options;
+  options.metrics = &metrics;  // of every sample, as the run goes: no stored series
+  options.max_trace_rows = 2;
+  return *simulate(s, options).metrics;
 }
 
 double objective(unsigned /*n*/, const double* x, double* grad, void* data) {
@@ -54,6 +57,13 @@ double objective(unsigned /*n*/, const double* x, double* grad, void* data) {
 
 }  // namespace
 
+const std::vector<std::string>& tune_algorithms() {
+  static const std::vector<std::string> names = {"LN_BOBYQA",  "LN_COBYLA",       "LN_NELDERMEAD",
+                                                 "LN_SBPLX",   "LN_NEWUOA_BOUND", "GN_DIRECT_L",
+                                                 "GN_CRS2_LM", "GN_ISRES",        "GN_ESCH"};
+  return names;
+}
+
 TuneResult tune_smc(const SimulationSetup& setup, const MetricsOptions& metrics,
                     const TuneOptions& o) {
   if (setup.controller.kind == ControllerKind::kPi)
@@ -65,6 +75,19 @@ TuneResult tune_smc(const SimulationSetup& setup, const MetricsOptions& metrics,
       throw InputError("tune bounds must satisfy 0 < lower <= upper (finite)");
   }
   if (o.max_evaluations < 1) throw InputError("tune: --max-evals must be >= 1");
+  // The objective is a simulation: no gradient. A gradient-based algorithm (LD_*, GD_*)
+  // would stop at once with 0 evaluations and "succeed"; refused here, before any run.
+  const auto& allowed = tune_algorithms();
+  if (std::find(allowed.begin(), allowed.end(), o.algorithm) == allowed.end()) {
+    std::string list;
+    for (const auto& a : allowed)
+      list += (list.empty() ? "" : ", ") + a;
+    throw InputError("tune: --algorithm " + o.algorithm +
+                     (o.algorithm.size() > 1 && o.algorithm[1] == 'D'
+                          ? " needs the objective's gradient, which a simulation does not give"
+                          : " is not a derivative-free NLopt algorithm with bounds") +
+                     "; allowed: " + list);
+  }
   const nlopt_algorithm algo = nlopt_algorithm_from_string(o.algorithm.c_str());
   if (static_cast<int>(algo) < 0)
     throw InputError("tune: unknown NLopt algorithm \"" + o.algorithm + "\"");

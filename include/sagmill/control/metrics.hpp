@@ -28,6 +28,42 @@ struct Metrics {
   double disturbance_dip = 0.0;  ///< max |w - w0| after the disturbance
 };
 
+/// The metrics of a run fed one sample at a time, in time order, so that a run of any length
+/// needs no stored series: `end_time_s` is the time of the last sample (the steady window is
+/// the last steady_window_s before it). Gives the same numbers, bit for bit, as
+/// compute_metrics of the whole series.
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(const MetricsOptions& options, double end_time_s);
+  void add(double t, double speed, double target, double iq);
+  Metrics result() const;
+
+ private:
+  MetricsOptions o_;
+  double t_end_;
+  std::size_t n_ = 0;
+  double w0_ = 0.0, start_ = 0.0, change_ = 0.0, dir_ = 1.0, band_ = 0.0, rband_ = 0.0;
+  // Rise time.
+  bool rising_ = false;
+  double t10_ = 0.0, t90_ = 0.0;
+  bool have10_ = false, have90_ = false;
+  // Settling over the transient window: the time of the sample after the last one outside.
+  double settled_t_ = 0.0;
+  bool settle_pending_ = true;
+  double beyond_ = 0.0;
+  // Steady window.
+  double sum_e_ = 0.0, wmin_, wmax_, imin_, imax_;
+  std::size_t count_ = 0;
+  // Integrals (trapezoid) need the previous sample.
+  double prev_t_ = 0.0, prev_e_ = 0.0, prev_iq_ = 0.0;
+  double iae_ = 0.0, ise_ = 0.0, itae_ = 0.0, effort_ = 0.0, peak_iq_ = 0.0;
+  // Recovery after the disturbance.
+  std::size_t post_ = 0;  ///< samples at or after the disturbance
+  double dip_ = 0.0, back_t_ = 0.0;
+  bool back_pending_ = true;
+  std::size_t back_index_ = 0;  ///< index (among post samples) of the recovery candidate
+};
+
 /// The settling window ends at the disturbance (when there is one) so the initial
 /// transient and the recovery are measured separately.
 Metrics compute_metrics(const TimeSeries& series, const MetricsOptions& options);

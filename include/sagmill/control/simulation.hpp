@@ -2,6 +2,8 @@
 // A closed-loop run: discrete-time speed controller (and, in current-loop mode, a
 // discrete dq current PI with decoupling and a voltage limit) at a fixed sample period,
 // zero-order hold, and the plant integrated by CVODE between samples.
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,14 +46,32 @@ struct TimeSeries {
   std::size_t size() const { return t.size(); }
 };
 
+struct MetricsOptions;
+struct Metrics;
+
+/// What a run keeps beside its end state: the metrics of every sample (computed as the run
+/// goes, so a long run needs no stored series) and a trace bounded in length.
+struct SimulationOptions {
+  /// When set, result.metrics holds compute_metrics' numbers over every sample.
+  const MetricsOptions* metrics = nullptr;
+  /// 0: keep every sample in result.series; n >= 2: at most n rows, every k-th sample
+  /// (k = result.trace_stride, the smallest that fits) and always the last.
+  std::size_t max_trace_rows = 0;
+  /// Called after every sample with its time and the run's duration (for progress lines;
+  /// the callee rate-limits itself).
+  std::function<void(double t_s, double duration_s)> progress;
+};
+
 struct SimulationResult {
-  TimeSeries series;
+  TimeSeries series;  ///< every trace_stride-th sample and the last
+  std::size_t trace_stride = 1;
+  std::shared_ptr<const Metrics> metrics;  ///< with SimulationOptions::metrics
   SolverStats stats;
   double wall_time_s = 0.0;
   std::size_t samples = 0;
 };
 
-SimulationResult simulate(const SimulationSetup& setup);
+SimulationResult simulate(const SimulationSetup& setup, const SimulationOptions& options = {});
 
 /// Steady-state check of the reach: throws InputError explaining which limit the target
 /// violates. `load_torque_n_m` is the largest load the run will see.

@@ -3,6 +3,7 @@
 //   J = ITAE + weight * chattering_pp   (+ a penalty when the run never settles),
 // one closed-loop simulation per evaluation.
 #include <string>
+#include <vector>
 
 #include "sagmill/control/metrics.hpp"
 #include "sagmill/control/simulation.hpp"
@@ -25,7 +26,12 @@ struct TuneResult {
   std::string nlopt_result;
 };
 
+/// The NLopt algorithms tune accepts: derivative-free, with bound constraints (the
+/// objective is a simulation and has no gradient).
+const std::vector<std::string>& tune_algorithms();
+
 /// Tunes setup.controller.smc starting from its current gains (clamped into bounds).
+/// InputError for bad bounds or an algorithm not in tune_algorithms().
 TuneResult tune_smc(const SimulationSetup& setup, const MetricsOptions& metrics,
                     const TuneOptions& options);
 
