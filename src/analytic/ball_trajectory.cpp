@@ -76,6 +76,20 @@ BallTrajectory ball_trajectory(double radius_m, double omega_rad_s, double mass_
   // Eq. (12).
   t.impact_energy_per_kg_J = 0.5 * t.impact_speed_m_s * t.impact_speed_m_s;
   t.impact_energy_J = mass_kg * t.impact_energy_per_kg_J;
+  // Inputs at the edge of a double's range (a speed of 1e-320 rad/s, a mass of 1e308 kg)
+  // give an overflowing or undefined result: refused, never printed as inf or null.
+  for (const double v : {t.fraction_of_critical, t.detachment_angle_rad, t.apex_from_a.x,
+                         t.apex_from_a.y, t.landing_from_a.x, t.landing_from_a.y, t.apex_time_s,
+                         t.flight_time_s, t.drop_height_m, t.impact_speed_m_s,
+                         t.impact_energy_per_kg_J, t.impact_energy_J, t.landing_polar_angle_rad}) {
+    if (!std::isfinite(v)) {
+      std::ostringstream msg;
+      msg << "the trajectory at R = " << radius_m << " m, speed " << omega_rad_s << " rad/s, mass "
+          << mass_kg << " kg, g = " << gravity_m_s2
+          << " m/s^2 is not finite (the inputs are at the edge of a double's range)";
+      throw InputError(msg.str());
+    }
+  }
   return t;
 }
 

@@ -177,4 +177,11 @@ TEST(BallTrajectory, RejectsInvalidInput) {
   }
 }
 
+// Inputs at the edge of a double's range give no inf or NaN: refused (issue 18).
+TEST(BallTrajectory, AnOverflowingResultIsAnInputError) {
+  EXPECT_THROW(sagmill::analytic::ball_trajectory(3.0, 1e-320, 1.0, 9.81), sagmill::InputError);
+  EXPECT_THROW(sagmill::analytic::ball_trajectory(3.0, 1.5, 1e308, 9.81), sagmill::InputError);
+  EXPECT_NO_THROW(sagmill::analytic::ball_trajectory(3.0, 1.5, 1.0, 9.81));
+}
+
 }  // namespace

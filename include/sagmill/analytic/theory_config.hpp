@@ -16,6 +16,19 @@ struct TheoryConfig {
   double gravity_m_s2 = 9.80665;
 };
 
+/// What sag_theory accepts, for the config's keys and its command-line options alike: wide
+/// enough for any mill from a lab jar to the largest SAG mill, narrow enough that no result
+/// overflows a double.
+struct TheoryRanges {
+  static io::Range diameter_m() { return {1e-3, 1e3}; }  ///< drum diameter
+  static io::Range speed_rad_s() { return {0.0, 1e3}; }  ///< a speed of the table
+  static io::Range step_rad_s() { return {1e-9, 1e3}; }  ///< the table's step
+  static io::Range ball_diameter_m() { return {1e-4, 10.0}; }
+  static io::Range density_kg_m3() { return {1.0, 1e5}; }
+  static io::Range mass_kg() { return {1e-12, 1e6}; }  ///< --mass
+  static io::Range gravity_m_s2() { return {1e-3, 1e3}; }
+};
+
 /// Reads [drum], [speed], [ball] and [physics]; the caller rejects unknown keys.
 TheoryConfig read_theory_config(const io::ConfigSection& root);
 
