@@ -296,15 +296,16 @@ bool Journal::append(const CaseResult& result) {
     const int saved = errno;
     if (n < 0 && saved == EINTR) n = 0;
     bool ok = false;
+    std::string why = n < 0 ? std::strerror(saved) : std::string("short write");
     if (n >= 0) {
       try {
         write_all(fd_, std::string_view(line).substr(static_cast<std::size_t>(n)), path_);
         ok = true;
       } catch (const std::runtime_error&) {
+        why = std::strerror(errno);  // the reason the rest could not be written (ENOSPC, …)
       }
     }
     if (!ok) {
-      const std::string why = n < 0 ? std::strerror(saved) : std::string("short write");
       if (::ftruncate(fd_, static_cast<off_t>(size_)) != 0) {
         // Cannot cut it off: the torn line stays, and the next open drops it.
       }

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "sagmill/dem/measure/output_settings.hpp"
+#include "sagmill/dem/measure/run_inputs.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/csv.hpp"
@@ -110,18 +111,15 @@ SweepConfig read_sweep_config(const fs::path& path, const std::string& strategy_
     base_cfg.reject_unknown_keys();
     c.protocol.validate(base.string());
     // The materials file and an imported drum mesh are part of the physics: hash them with
-    // the configs, so an edited file makes a new sweep, never a silent continuation.
-    if (b.has("materials_file")) {
-      fs::path m = b.get_string("materials_file", "");
-      if (m.is_relative()) m = base.parent_path() / m;
-      physics += "\n# materials\n" + io::read_file(m, 16u << 20);
-    }
-    if (c.base_mill.mesh_imported) {
-      const auto& v = c.base_mill.mesh.vertices();
-      const auto& t = c.base_mill.mesh.triangles();
-      physics += "\n# mesh\n";
-      physics.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));
-      physics.append(reinterpret_cast<const char*>(t.data()), t.size() * sizeof(t[0]));
+    // the configs, so an edited file makes a new sweep, never a silent continuation. The
+    // list is the one sag_dem records (dem::mill_input_files): the materials text as such
+    // (a sweep of a config with materials_file keeps the hash it had), the mesh by its hash.
+    for (const auto& f : dem::mill_input_files(b, base.parent_path())) {
+      if (f.role == "materials") {
+        physics += "\n# materials\n" + io::read_file(f.path, 16u << 20);
+      } else {
+        physics += "\n# " + f.role + " " + f.hash;
+      }
     }
   }
 
