@@ -1,10 +1,15 @@
 // sag_control: the SAG mill's PMSM drive under sliding mode (or PI) speed control, the
 // plant integrated by CVODE between controller samples (the paper's §4).
-//   sag_control run SCENARIO.toml [--json] [--out DIR] [--controller NAME] ...
-//   sag_control tune SCENARIO.toml [--json] [--max-evals N] ...
+//   sag_control run SCENARIO.toml [--json] [--out DIR [--force]] [--trace-rows N] ...
+//   sag_control tune SCENARIO.toml [--json] [--max-evals N] [--algorithm NAME] ...
+// docs/control.md is the user guide, docs/security.md the exit codes and output policy.
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -21,6 +26,7 @@
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/csv.hpp"
 #include "sagmill/io/error.hpp"
+#include "sagmill/io/output_folder.hpp"
 #include "sagmill/io/provenance.hpp"
 
 namespace {
@@ -77,12 +83,17 @@ nlohmann::json scenario_json(const ctl::Scenario& sc) {
   };
 }
 
-std::string series_csv(const ctl::TimeSeries& s, const std::string& hash, const std::string& what) {
+std::string series_csv(const ctl::TimeSeries& s, const std::string& hash, const std::string& what,
+                       std::size_t stride, std::size_t samples) {
   sagmill::io::CsvWriter w({"t_s", "speed_rad_s", "target_rad_s", "omega_m_rad_s", "iq_ref_a",
                             "id_a", "iq_a", "torque_e_n_m", "torque_load_n_m", "surface", "vd_v",
                             "vq_v"});
   w.comment(sagmill::io::provenance_comment(kTool, hash).substr(2));
   w.comment(what);
+  if (stride > 1) {
+    w.comment("every " + std::to_string(stride) + "th of the " + std::to_string(samples + 1) +
+              " samples, and the last (--trace-rows); the metrics are of every sample");
+  }
   for (std::size_t i = 0; i < s.size(); ++i) {
     w.row(std::vector<double>{s.t[i], s.speed[i], s.target[i], s.omega_m[i], s.iq_ref[i], s.id[i],
                               s.iq[i], s.torque_e[i], s.torque_load[i], s.surface[i], s.vd[i],
@@ -119,9 +130,72 @@ void print_target(const ctl::Scenario& sc) {
   std::printf("\n");
 }
 
+// A progress line on a terminal for runs that take more than a second: simulated time, at
+// most four times a second.
+class Progress {
+ public:
+  explicit Progress(bool on) : on_(on) {}
+  // Also where a noted SIGINT/SIGTERM stops the run (between samples).
+  std::function<void(double, double)> callback(const std::string& what) {
+    start_ = Clock::now();
+    last_ = start_;
+    what_ = what;
+    return [this](double t, double duration) {
+      if (const int sig = sagmill::app::interrupt_signal()) {
+        done();
+        throw sagmill::app::Interrupted("interrupted by signal " + std::to_string(sig) +
+                                        " at t = " + std::to_string(t) + " s of " + what_ +
+                                        "; nothing was written");
+      }
+      if (!on_) return;
+      const auto now = Clock::now();
+      if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(250))
+        return;
+      last_ = now;
+      shown_ = true;
+      std::fprintf(stderr, "\rsag_control: %s t = %.3f of %.3f s (%3.0f %%)   ", what_.c_str(), t,
+                   duration, 100.0 * t / duration);
+      std::fflush(stderr);
+    };
+  }
+  void done() {
+    if (shown_) std::fprintf(stderr, "\n");
+    shown_ = false;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool on_;
+  bool shown_ = false;
+  Clock::time_point start_, last_;
+  std::string what_;
+};
+
+std::vector<std::string> scenario_outputs(const std::string& name) {
+  // The app's own files and the plots scripts/plot_control.py draws from them.
+  std::vector<std::string> files{name + "_metrics.json", name + "_speed.png", name + "_steady.png"};
+  for (const auto& c : ctl::controller_names())
+    files.push_back(name + "_" + c + ".csv");
+  return files;
+}
+
 int cmd_run(const std::string& path, const ctl::ScenarioOverrides& ov, bool json,
-            const std::string& out_dir) {
-  const auto sc = ctl::load_scenario(path, ov);
+            const std::optional<std::string>& out_arg, bool force, std::size_t trace_rows,
+            bool quiet) {
+  if (trace_rows == 1) {
+    throw sagmill::InputError("--trace-rows 1: a trace needs its first and last sample (0: all)");
+  }
+  const auto sc = ctl::load_scenario(path, ov);  // every key and run checked
+  sagmill::app::catch_interrupts();  // stops between samples, before anything is written
+  // The output folder before any simulation: refused, or made and proven writable.
+  std::optional<sagmill::io::OutputFolder> folder;
+  if (out_arg) {
+    folder.emplace(*out_arg, sagmill::io::OutputPolicy{"--out", scenario_outputs(sc.name), force,
+                                                       "--force", ""});
+    folder->prepare();
+  }
+  const std::string out_dir = out_arg.value_or("");
+  Progress progress(!quiet && isatty(fileno(stderr)));
   nlohmann::json doc = {{"generator", sagmill::io::provenance_json(kTool, sc.config_hash)},
                         {"scenario", scenario_json(sc)},
                         {"runs", nlohmann::json::array()}};
@@ -134,8 +208,14 @@ int cmd_run(const std::string& path, const ctl::ScenarioOverrides& ov, bool json
   }
   std::vector<std::pair<fs::path, std::string>> files;
   for (const auto kind : sc.controllers) {
-    const auto r = ctl::simulate(ctl::setup_for(sc, kind));
-    const auto m = ctl::compute_metrics(r.series, sc.metrics);
+    ctl::SimulationOptions options;
+    options.metrics = &sc.metrics;  // of every sample, as the run goes
+    // The trace is kept only to be written, and then bounded (memory and file size).
+    options.max_trace_rows = out_dir.empty() ? 2 : trace_rows;
+    options.progress = progress.callback(ctl::to_string(kind));
+    const auto r = ctl::simulate(ctl::setup_for(sc, kind), options);
+    progress.done();
+    const auto& m = *r.metrics;
     nlohmann::json run = {{"controller", ctl::to_string(kind)},
                           {"target_speed_rad_s", sc.target.target_speed_rad_s},
                           {"paper_target_speed_rad_s", optional_json(sc.target.paper_target_rad_s)},
@@ -146,10 +226,13 @@ int cmd_run(const std::string& path, const ctl::ScenarioOverrides& ov, bool json
     if (!out_dir.empty()) {
       const fs::path csv = fs::path(out_dir) / (sc.name + "_" + ctl::to_string(kind) + ".csv");
       run["csv"] = csv.string();
+      run["trace_rows"] = r.series.size();
+      run["trace_stride"] = r.trace_stride;
       files.emplace_back(csv,
                          series_csv(r.series, sc.config_hash,
                                     "scenario " + sc.name + ", controller " + ctl::to_string(kind) +
-                                        "; speed and target in the controlled frame"));
+                                        "; speed and target in the controlled frame",
+                                    r.trace_stride, r.samples));
     }
     doc["runs"].push_back(run);
     if (!json) {
@@ -167,6 +250,7 @@ int cmd_run(const std::string& path, const ctl::ScenarioOverrides& ov, bool json
   if (!out_dir.empty()) {
     const fs::path metrics = fs::path(out_dir) / (sc.name + "_metrics.json");
     files.emplace_back(metrics, doc.dump(2) + "\n");
+    const sagmill::app::DeferInterrupts whole;  // not noted during the writes: all or none
     for (const auto& [p, text] : files)
       sagmill::io::write_file_atomically(p, text);
     if (!json) std::printf("wrote %zu files to %s\n", files.size(), out_dir.c_str());
@@ -177,6 +261,7 @@ int cmd_run(const std::string& path, const ctl::ScenarioOverrides& ov, bool json
 
 int cmd_tune(const std::string& path, const ctl::ScenarioOverrides& ov, bool json,
              const ctl::TuneOptions& options) {
+  sagmill::app::exit_on_interrupt(kTool);  // tune writes no file: stopped at once
   auto overrides = ov;
   if (!overrides.controller) overrides.controller = "improved";
   const auto sc = ctl::load_scenario(path, overrides);
@@ -222,14 +307,16 @@ int cmd_tune(const std::string& path, const ctl::ScenarioOverrides& ov, bool jso
 int run(int argc, char** argv) {
   CLI::App app{
       "sag_control: PMSM drive of the SAG mill under sliding mode speed control "
-      "(paper §4), plant integrated with SUNDIALS CVODE"};
+      "(paper §4), plant integrated with SUNDIALS CVODE.\n"
+      "Exit codes: 0 done, 1 a run failed, 2 bad input or usage (nothing written)."};
   app.require_subcommand(0, 1);
   bool version = false;
   app.add_flag("--version", version, "print the version and exit");
 
   std::string scenario;
-  bool json = false;
-  std::string out_dir;
+  bool json = false, force = false, quiet = false;
+  std::optional<std::string> out_dir;
+  std::size_t trace_rows = 100000;
   std::optional<std::string> controller, model;
   std::optional<double> duration, period;
   auto add_common = [&](CLI::App* sub) {
@@ -240,10 +327,17 @@ int run(int argc, char** argv) {
     sub->add_option("--duration", duration, "simulated time (s), overrides the scenario");
     sub->add_option("--sample-period", period, "controller sample period (s)");
     sub->add_option("--model", model, "response-surface model file for the target speed");
+    sub->add_flag("--quiet", quiet, "no progress line on a terminal");
   };
   auto* run_cmd = app.add_subcommand("run", "simulate every controller of a scenario");
   add_common(run_cmd);
   run_cmd->add_option("--out", out_dir, "write CSV time series and metrics JSON here");
+  run_cmd->add_flag("--force", force, "replace this scenario's earlier outputs in --out");
+  run_cmd
+      ->add_option("--trace-rows", trace_rows,
+                   "rows per CSV time series at most (every k-th sample and the last; 0: every "
+                   "sample); the metrics are of every sample")
+      ->capture_default_str();
 
   ctl::TuneOptions topt;
   auto* tune_cmd = app.add_subcommand("tune", "NLopt search of the SMC gains (c, k, epsilon)");
@@ -251,7 +345,12 @@ int run(int argc, char** argv) {
   tune_cmd->add_option("--max-evals", topt.max_evaluations, "objective evaluations (runs)");
   tune_cmd->add_option("--chatter-weight", topt.chattering_weight,
                        "weight of chattering_pp (rad/s) in the objective");
-  tune_cmd->add_option("--algorithm", topt.algorithm, "NLopt algorithm (derivative-free)");
+  tune_cmd
+      ->add_option("--algorithm", topt.algorithm,
+                   "NLopt algorithm, derivative-free with bounds (LN_BOBYQA, LN_COBYLA, "
+                   "LN_NELDERMEAD, LN_SBPLX, LN_NEWUOA_BOUND, GN_DIRECT_L, GN_CRS2_LM, "
+                   "GN_ISRES, GN_ESCH)")
+      ->capture_default_str();
   std::vector<double> cb{topt.lower.c, topt.upper.c}, kb{topt.lower.k, topt.upper.k},
       eb{topt.lower.epsilon, topt.upper.epsilon};
   tune_cmd->add_option("--c-range", cb, "bounds of c: LO HI")->expected(2);
@@ -263,7 +362,7 @@ int run(int argc, char** argv) {
     return 0;
   }
   ctl::ScenarioOverrides ov{controller, duration, period, model};
-  if (*run_cmd) return cmd_run(scenario, ov, json, out_dir);
+  if (*run_cmd) return cmd_run(scenario, ov, json, out_dir, force, trace_rows, quiet);
   if (*tune_cmd) {
     topt.lower.c = cb[0];
     topt.upper.c = cb[1];

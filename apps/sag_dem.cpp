@@ -1,10 +1,11 @@
 // sag_dem: one DEM run of one charge in the SAG mill at one speed (or a speed schedule),
 // measured the way the paper measures it (dropping zone NZ, power, shoulder and toe, impact
 // spectra), with steady-state detection, ParaView output and bit-identical checkpoints.
-//   sag_dem run [CONFIG.toml] [--speed W] [--out DIR] [--threads N] [--quiet]
-//   sag_dem resume CHECKPOINT [--out DIR] [--threads N] [--quiet]
+//   sag_dem run [CONFIG.toml] [--speed W] [--out DIR] [--force] [--threads N] [--quiet]
+//   sag_dem resume CHECKPOINT [--out DIR] [--allow-changed-inputs] [--threads N] [--quiet]
+//   sag_dem report CHECKPOINT [--json] [--out DIR]
 //   sag_dem mesh [CONFIG.toml] --out drum.stl
-// docs/sag_dem.md is the user guide.
+// docs/sag_dem.md is the user guide, docs/security.md the exit codes and output policy.
 #include <omp.h>
 #include <unistd.h>
 
@@ -29,12 +30,15 @@
 #include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/dem/measure/mill_run.hpp"
 #include "sagmill/dem/measure/output_settings.hpp"
+#include "sagmill/dem/measure/run_inputs.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/csv.hpp"
 #include "sagmill/io/data_path.hpp"
 #include "sagmill/io/error.hpp"
+#include "sagmill/io/input_files.hpp"
+#include "sagmill/io/output_folder.hpp"
 #include "sagmill/io/provenance.hpp"
 #include "sagmill/io/vtk_writer.hpp"
 
@@ -45,8 +49,15 @@ namespace io = sagmill::io;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 constexpr const char* kTool = "sag_dem";
-constexpr std::uint64_t kAppStateFormat = 1;
+// Format 2 adds app.inputs (every file the run read, hashed); format 1 is still read.
+constexpr std::uint64_t kAppStateFormat = 2;
 constexpr const char* kCheckpointName = "checkpoint.sgck";
+
+// What a run writes into its folder: the outputs the folder policy refuses to mix with.
+const std::vector<std::string> kRunOutputs = {
+    "summary.json", "timeseries.csv",       "snapshot.csv",
+    "snapshot.png", "snapshot.png.tmp.png", kCheckpointName,
+    "plot_dem.log", "vtk/particles_*.vtk",  "vtk/drum_*.vtk"};
 
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_signal(int s) {
@@ -70,6 +81,7 @@ struct Setup {
   std::optional<double> speed;  ///< --speed override
   Overrides overrides;
   std::string config_hash;
+  std::vector<io::InputFile> inputs;  ///< every file the run reads: config, materials, mesh
   dem::MillSpec mill;
   dem::ProbeSettings probes;
   dem::RunProtocol protocol;
@@ -92,6 +104,10 @@ Setup load_setup(const std::string& source, const std::string& text, const fs::p
   s.protocol = dem::RunProtocol::from_config(root);
   s.output = dem::read_output_settings(root);
   cfg.reject_unknown_keys();
+  s.inputs = {io::input_from_text("config", source, text)};
+  for (auto& f : dem::mill_input_files(root, base_dir))
+    s.inputs.push_back(std::move(f));
+  if (!speed) dem::check_speed_range(s.mill, source);  // the same range as --speed
   s.overrides = ov;
   if (ov.max_time_s) {
     if (!(*ov.max_time_s > 0.0 && *ov.max_time_s <= 1e6)) {
@@ -108,12 +124,11 @@ Setup load_setup(const std::string& source, const std::string& text, const fs::p
     s.protocol.average_s = *ov.average_s;
   }
   s.protocol.validate(source);
-  const double radius = 0.5 * s.mill.drum.diameter_m;
-  const double critical = std::sqrt(9.81 / radius);
   if (speed) {
-    if (!std::isfinite(*speed) || *speed < 0.0 || *speed > 3.0 * critical) {
+    const double limit = dem::max_drum_speed_rad_s(s.mill);
+    if (!std::isfinite(*speed) || *speed < 0.0 || *speed > limit) {
       throw sagmill::InputError("--speed " + io::format_double(*speed) +
-                                " rad/s: allowed range [0, " + io::format_double(3.0 * critical) +
+                                " rad/s: allowed range [0, " + io::format_double(limit) +
                                 "] rad/s (3 × the critical speed of this drum)");
     }
     s.mill.speed = dem::OmegaSchedule::constant(*speed);
@@ -148,16 +163,21 @@ struct LoopState {
 };
 
 // The front end over dem::MillRun: VTK frames, checkpoints, signals, progress and the
-// output files.
+// output files. Constructing it builds the mill (which checks the set-up as a whole), so that
+// an error found there comes before the output folder is made.
 class Run {
  public:
-  Run(Setup setup, fs::path out, bool quiet)
-      : s_(std::move(setup)), out_(std::move(out)), quiet_(quiet || !isatty(fileno(stderr))) {}
+  /// `progress`: the progress line on stderr (a terminal, no --quiet). Results always go to
+  /// stdout.
+  Run(Setup setup, fs::path out, bool progress)
+      : s_(std::move(setup)),
+        out_(std::move(out)),
+        progress_(progress),
+        run_(std::make_unique<dem::MillRun>(s_.mill, s_.probes, s_.protocol)) {}
 
   int start() {
-    run_ = std::make_unique<dem::MillRun>(s_.mill, s_.probes, s_.protocol);
     const auto t0 = Clock::now();
-    if (!quiet_) std::fprintf(stderr, "sag_dem: filling the drum ...\n");
+    if (progress_) std::fprintf(stderr, "sag_dem: filling the drum ...\n");
     run_->fill();
     state_.fill_wall_s = seconds_since(t0);
     state_.next_vtk_s = 0.0;
@@ -165,8 +185,8 @@ class Run {
     return loop();
   }
 
-  int resume(const io::CheckpointFile& f, bool report_only = false) {
-    run_ = std::make_unique<dem::MillRun>(s_.mill, s_.probes, s_.protocol);
+  /// The state of a checkpoint (InputError when it does not fit the set-up).
+  void restore(const io::CheckpointFile& f) {
     run_->restore(f, "app");
     state_.next_vtk_s = f.get_f64("app.loop.next_vtk_s");
     state_.vtk_frames = f.get_u64("app.loop.vtk_frames");
@@ -175,11 +195,21 @@ class Run {
     state_.rotate_wall_s = f.get_f64("app.loop.rotate_wall_s");
     state_.rotate_steps = f.get_u64("app.loop.rotate_steps");
     state_.sessions = f.get_u64("app.loop.sessions") + 1;
-    if (report_only) {
-      finish(true);
-      return 0;
+  }
+
+  /// Continues a restored run to its end (or the next signal).
+  int resume() { return loop(); }
+
+  /// The summary of a restored state without stepping: printed (as text, or as the JSON of
+  /// summary.json), and written into out_ only when `write` (never into the run's folder).
+  void report(bool json, bool write) {
+    nlohmann::json j = summary(true);
+    if (write) write_outputs(j);
+    if (json) {
+      std::printf("%s\n", j.dump(2).c_str());
+    } else {
+      print_summary(j);
     }
-    return loop();
   }
 
  private:
@@ -202,7 +232,7 @@ class Run {
         state_.rotate_wall_s += seconds_since(session_start);
         state_.rotate_steps += sim.step_count() - step0;
         write_checkpoint();
-        if (!quiet_) std::fprintf(stderr, "\n");
+        if (progress_) std::fprintf(stderr, "\n");
         finish(true);  // a partial summary of what there is, marked as interrupted
         std::fprintf(stderr,
                      "sag_dem: interrupted by signal %d at t = %.4f s; checkpoint %s written; "
@@ -210,7 +240,7 @@ class Run {
                      static_cast<int>(g_signal), run_->time_s(),
                      (out_ / kCheckpointName).string().c_str(),
                      (out_ / kCheckpointName).string().c_str());
-        return sagmill::app::kFailure;
+        return sagmill::app::kInterrupted;
       }
       const bool done = run_->advance_sample();
       const double t = run_->time_s();
@@ -237,13 +267,13 @@ class Run {
     std::signal(SIGTERM, SIG_DFL);
     state_.rotate_wall_s += seconds_since(session_start);
     state_.rotate_steps += sim.step_count() - step0;
-    if (!quiet_) std::fprintf(stderr, "\n");
+    if (progress_) std::fprintf(stderr, "\n");
     finish();
     return 0;
   }
 
   void progress(double t, std::uint64_t steps, double wall) {
-    if (quiet_) return;
+    if (!progress_) return;
     const auto now = Clock::now();
     if (printed_ && now - last_print_ < std::chrono::milliseconds(250)) return;  // ≤ 4 Hz
     printed_ = true;
@@ -308,6 +338,7 @@ class Run {
     f.put_string("app.config_text", s_.config_text);
     f.put_string("app.base_dir", s_.base_dir.string());
     f.put_string("app.config_hash", s_.config_hash);
+    f.put_string("app.inputs", io::input_files_json(s_.inputs).dump());
     const Overrides& ov = s_.overrides;
     f.put_u64("app.speed_override", ov.speed ? 1 : 0);
     f.put_f64("app.speed", ov.speed.value_or(0.0));
@@ -326,39 +357,38 @@ class Run {
     f.write(out_ / kCheckpointName);
   }
 
-  // Writes the outputs. `interrupted`: a run stopped by a signal (or summarised from its
-  // checkpoint) before its end; when it had not begun averaging, the probes are averaged
-  // over the last average_s of what there is, and the summary says so.
+  // Writes the outputs and prints the results. `interrupted`: a run stopped by a signal
+  // before its end; when it had not begun averaging, the probes are averaged over the last
+  // average_s of what there is, and the summary says so.
   void finish(bool interrupted = false) {
+    nlohmann::json j = summary(interrupted);
+    write_outputs(j);
+    print_summary(j);
+    if (!interrupted && !run_->steady()) {
+      const auto& sp = j["steady_state"]["last_relative_spread"];
+      std::fprintf(stderr,
+                   "sag_dem: warning: DID NOT SETTLE within max_time_s = %g s: the probes are "
+                   "averaged over the last %g s anyway (last window spreads: kinetic energy "
+                   "%.3g, power %.3g; relative_tolerance %g)\n",
+                   s_.protocol.max_time_s, s_.protocol.average_s,
+                   sp["kinetic_energy_j"].get<double>(), sp["power_w"].get<double>(),
+                   s_.protocol.steady.relative_tolerance);
+    }
+  }
+
+  // summary.json's content (without "outputs"), for the state the run is in.
+  nlohmann::json summary(bool interrupted) const {
     const dem::Simulation& sim = mill().simulation();
     const auto fr = mill().fill_report();
     const auto cs = mill().charge_state();
     const double R = mill().radius_m();
     const double critical = std::sqrt(9.81 / R);
     const int threads = omp_get_max_threads();
-    std::vector<std::pair<fs::path, std::string>> files;
-    files.emplace_back(
-        out_ / "timeseries.csv",
-        run_->timeseries_csv(io::provenance_comment(kTool, s_.config_hash).substr(2)));
-    // Cross-section snapshot of the final state (for the PNG).
-    {
-      const dem::ParticleData& p = sim.particles();
-      io::CsvWriter snap({"x_m", "y_m", "z_m", "speed_m_s", "radius_m", "material"});
-      snap.comment(io::provenance_comment(kTool, s_.config_hash).substr(2));
-      snap.comment("final state at t = " + io::format_double(mill().time_s()) +
-                   " s, omega = " + io::format_double(mill().omega()) + " rad/s");
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        snap.row(std::vector<double>{
-            p.x[i], p.y[i], p.z[i],
-            std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]), p.radius[i],
-            static_cast<double>(p.material[i])});
-      }
-      files.emplace_back(out_ / "snapshot.csv", snap.str());
-    }
     const double total_rotate = state_.rotate_wall_s;
     nlohmann::json j = {
         {"generator", io::provenance_json(kTool, s_.config_hash)},
         {"config", s_.config_source},
+        {"inputs", io::input_files_json(s_.inputs)},
         {"speed_override_rad_s", s_.speed ? nlohmann::json(*s_.speed) : nlohmann::json(nullptr)},
         {"conventions",
          "SI units; drum axis z through the origin from z = 0 to L, gravity -y, omega > 0 turns "
@@ -447,6 +477,32 @@ class Run {
           {"nz_free_flight", scaled(pr["dropping_zone"]["nz_free_flight"])},
           {"charge_mass_kg", k * fr.charge_mass_kg}};
     }
+    if (!inputs_changed_.empty()) j["inputs_changed_on_resume"] = inputs_changed_;
+    return j;
+  }
+
+  // Writes summary.json (with "outputs"), timeseries.csv, snapshot.csv, the final VTK frame
+  // and the PNG into out_.
+  void write_outputs(nlohmann::json& j) {
+    std::vector<std::pair<fs::path, std::string>> files;
+    files.emplace_back(
+        out_ / "timeseries.csv",
+        run_->timeseries_csv(io::provenance_comment(kTool, s_.config_hash).substr(2)));
+    // Cross-section snapshot of the final state (for the PNG).
+    {
+      const dem::ParticleData& p = mill().simulation().particles();
+      io::CsvWriter snap({"x_m", "y_m", "z_m", "speed_m_s", "radius_m", "material"});
+      snap.comment(io::provenance_comment(kTool, s_.config_hash).substr(2));
+      snap.comment("final state at t = " + io::format_double(mill().time_s()) +
+                   " s, omega = " + io::format_double(mill().omega()) + " rad/s");
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        snap.row(std::vector<double>{
+            p.x[i], p.y[i], p.z[i],
+            std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]), p.radius[i],
+            static_cast<double>(p.material[i])});
+      }
+      files.emplace_back(out_ / "snapshot.csv", snap.str());
+    }
     if (s_.output.vtk) write_vtk(state_.vtk_frames++);  // the final frame
     nlohmann::json outputs = {{"summary", "summary.json"},
                               {"timeseries", "timeseries.csv"},
@@ -457,9 +513,13 @@ class Run {
     for (const auto& [path, text] : files)
       io::write_file_atomically(path, text);
     if (s_.output.png) plot();
-    if (!quiet_) print_summary(j);
   }
 
+ public:
+  /// Lines saying which inputs changed since the run began (resumed anyway).
+  void set_inputs_changed(std::vector<std::string> lines) { inputs_changed_ = std::move(lines); }
+
+ private:
   void plot() const {
     sagmill::app::run_plot_script(
         kTool, (fs::path(SAGMILL_SOURCE_DIR) / "scripts" / "plot_dem.py").string(),
@@ -514,48 +574,64 @@ class Run {
 
   Setup s_;
   fs::path out_;
-  bool quiet_;
+  bool progress_;
   std::unique_ptr<dem::MillRun> run_;
+  std::vector<std::string> inputs_changed_;
   double start_t_ = -1.0;
   bool printed_ = false;
   Clock::time_point last_print_;
   LoopState state_;
 };
 
-void prepare_out(const fs::path& out) {
-  std::error_code ec;
-  fs::create_directories(out / "vtk", ec);
-  if (ec)
-    throw sagmill::InputError("--out " + out.string() + ": cannot create (" + ec.message() + ")");
-}
-
 void catch_signals() {
   // From here on SIGINT/SIGTERM only set a flag; the run checkpoints at the next sample
-  // boundary (after the fill, if it arrives during the fill) and exits with code 1.
+  // boundary (after the fill, if it arrives during the fill) and exits with code 3.
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 }
 
+bool show_progress(bool quiet) {
+  return !quiet && isatty(fileno(stderr));
+}
+
+io::OutputPolicy run_policy(const fs::path& out, bool force) {
+  io::OutputPolicy p{"--out", kRunOutputs, force, "--force", ""};
+  std::error_code ec;
+  if (fs::exists(out / kCheckpointName, ec)) {
+    p.resume_hint = "continue that run with: sag_dem resume " + (out / kCheckpointName).string();
+  }
+  return p;
+}
+
 int cmd_run(const std::optional<std::string>& config, const Overrides& ov, const std::string& out,
-            bool quiet) {
+            bool quiet, bool force) {
   Setup s = load_setup_file(config, ov);  // every key checked before any work
-  prepare_out(out);
+  io::OutputFolder folder(out, run_policy(out, force));
+  folder.check();                                              // refuses, writing nothing
+  Run run(std::move(s), folder.path(), show_progress(quiet));  // the mill's own checks
+  folder.prepare();                                            // made, writable, cleaned
   catch_signals();
-  Run run(std::move(s), out, quiet);
   return run.start();
 }
 
-int cmd_resume(const std::string& checkpoint, const std::optional<std::string>& out, bool quiet,
-               bool report_only) {
-  const io::CheckpointFile f = io::CheckpointFile::read(checkpoint);
+struct Restored {
+  io::CheckpointFile file;
+  Setup setup;
+  std::vector<std::string> changed;  ///< inputs that changed since the run began
+};
+
+// Reads a checkpoint and rebuilds its set-up; refuses a run whose inputs changed unless
+// `allow_changed`.
+Restored read_checkpoint(const std::string& checkpoint, bool allow_changed) {
+  io::CheckpointFile f = io::CheckpointFile::read(checkpoint);
   if (!f.has("app.kind") || f.get("app.kind") != "sag_dem run") {
     throw sagmill::InputError(checkpoint +
                               ": not a sag_dem checkpoint (no 'app.kind' = 'sag_dem run')");
   }
-  if (f.get_u64("app.format") != kAppStateFormat) {
-    throw sagmill::InputError(checkpoint + ": sag_dem checkpoint format " +
-                              std::to_string(f.get_u64("app.format")) + ", this build reads " +
-                              std::to_string(kAppStateFormat));
+  const std::uint64_t format = f.get_u64("app.format");
+  if (format != kAppStateFormat && format != 1) {
+    throw sagmill::InputError(checkpoint + ": sag_dem checkpoint format " + std::to_string(format) +
+                              ", this build reads 1 and " + std::to_string(kAppStateFormat));
   }
   Overrides ov;
   if (f.get_u64("app.speed_override") != 0) ov.speed = f.get_f64("app.speed");
@@ -566,11 +642,102 @@ int cmd_resume(const std::string& checkpoint, const std::optional<std::string>& 
   if (s.config_hash != f.get("app.config_hash")) {
     throw sagmill::InputError(checkpoint + ": the stored config does not hash to the stored hash");
   }
-  const fs::path dir = out ? fs::path(*out) : fs::path(checkpoint).parent_path();
-  prepare_out(dir.empty() ? fs::path(".") : dir);
+  // Every file the run read must still be what it was: else the run would go on with other
+  // physics (an edited materials file) and never say so.
+  std::vector<std::string> changed;
+  if (format >= 2) {
+    std::vector<io::InputFile> recorded;
+    try {
+      recorded = io::input_files_from_json(nlohmann::json::parse(f.get("app.inputs")), checkpoint);
+    } catch (const nlohmann::json::exception&) {
+      throw sagmill::InputError(checkpoint + ": app.inputs is not a list of input files");
+    }
+    // The config file itself: the run goes on with the stored text, but an edited file
+    // means the user may think otherwise. Gone (moved) is fine: the text is stored.
+    std::vector<io::InputFile> check;
+    for (const auto& r : recorded) {
+      std::error_code ec;
+      if (r.role == "config" && !fs::exists(r.path, ec)) continue;
+      check.push_back(r);
+    }
+    changed = io::changed_input_files(check);
+  } else {
+    changed.push_back(
+        "every input file: the checkpoint was written by a sag_dem that recorded no input "
+        "hashes (app format 1), so the materials file and mesh cannot be checked");
+  }
+  if (!changed.empty() && !allow_changed) {
+    std::string list;
+    for (const auto& c : changed)
+      list += "\n  " + c;
+    throw sagmill::InputError(
+        checkpoint + ": the run's inputs changed since it began:" + list +
+        "\nresuming would continue it with other inputs than it began with (the config goes "
+        "on from the text stored in the checkpoint; the materials and mesh are read again). "
+        "Restore the files, start a new run, or pass --allow-changed-inputs to go on anyway");
+  }
+  return {std::move(f), std::move(s), std::move(changed)};
+}
+
+void warn_changed(const std::vector<std::string>& changed) {
+  for (const auto& c : changed)
+    std::fprintf(stderr, "sag_dem: warning: --allow-changed-inputs: going on although %s changed\n",
+                 c.c_str());
+}
+
+int cmd_resume(const std::string& checkpoint, const std::optional<std::string>& out, bool quiet,
+               bool force, bool allow_changed) {
+  Restored r = read_checkpoint(checkpoint, allow_changed);
+  const fs::path own = fs::path(checkpoint).parent_path().empty()
+                           ? fs::path(".")
+                           : fs::path(checkpoint).parent_path();
+  // Into the run's own folder (its outputs are this run's), or into a new one under the
+  // folder policy.
+  const bool into_own = !out || io::same_path(*out, own);
+  io::OutputPolicy policy = run_policy(into_own ? own : fs::path(*out), force);
+  if (into_own) {
+    policy.own_run = true;
+    policy.option = "the checkpoint's folder";
+  }
+  io::OutputFolder folder(into_own ? own : fs::path(*out), policy);
+  folder.check();
+  Run run(std::move(r.setup), folder.path(), show_progress(quiet));
+  run.restore(r.file);
+  if (!r.changed.empty()) {
+    warn_changed(r.changed);
+    run.set_inputs_changed(r.changed);
+  }
+  folder.prepare();
   catch_signals();
-  Run run(std::move(s), dir.empty() ? fs::path(".") : dir, quiet);
-  return run.resume(f, report_only);
+  return run.resume();
+}
+
+int cmd_report(const std::string& checkpoint, const std::optional<std::string>& out, bool json,
+               bool force, bool allow_changed) {
+  Restored r = read_checkpoint(checkpoint, allow_changed);
+  const fs::path own = fs::path(checkpoint).parent_path().empty()
+                           ? fs::path(".")
+                           : fs::path(checkpoint).parent_path();
+  if (out && io::same_path(*out, own)) {
+    throw sagmill::InputError("--out " + *out +
+                              " is the run's own folder: report writes nowhere in it (it "
+                              "prints to stdout); give another folder, or leave out --out");
+  }
+  std::optional<io::OutputFolder> folder;
+  if (out) {
+    folder.emplace(*out, run_policy(*out, force));
+    folder->check();
+  }
+  Run run(std::move(r.setup), out ? fs::path(*out) : fs::path(), false);
+  run.restore(r.file);
+  if (!r.changed.empty()) {
+    warn_changed(r.changed);
+    run.set_inputs_changed(r.changed);
+  }
+  if (folder) folder->prepare();
+  const sagmill::app::DeferInterrupts whole;  // --out's files are all written, or none
+  run.report(json, out.has_value());
+  return sagmill::app::kOk;
 }
 
 int cmd_mesh(const std::optional<std::string>& config, const std::string& out) {
@@ -591,6 +758,10 @@ int cmd_mesh(const std::optional<std::string>& config, const std::string& out) {
   } else {
     throw sagmill::InputError("--out " + out + ": the extension must be .stl, .obj or .vtk");
   }
+  std::vector<fs::path> inputs;
+  for (const auto& f : s.inputs)
+    inputs.push_back(f.path);
+  io::check_output_file(path, "--out", inputs);
   dem::write_mesh(path, s.mill.mesh, format, io::provenance_comment(kTool, s.config_hash));
   std::printf("wrote %s: %zu triangles, drum frame (axis z, 0 <= z <= L)\n", out.c_str(),
               s.mill.mesh.num_triangles());
@@ -600,7 +771,8 @@ int cmd_mesh(const std::optional<std::string>& config, const std::string& out) {
 int run(int argc, char** argv) {
   CLI::App app{
       "sag_dem: one DEM run of a SAG mill charge at one speed (or a speed schedule): dropping "
-      "zone NZ, power, shoulder/toe, impact spectra, VTK output, checkpoints"};
+      "zone NZ, power, shoulder/toe, impact spectra, VTK output, checkpoints.\n"
+      "Exit codes: 0 done, 1 the run failed, 2 bad input or usage, 3 interrupted (resume it)."};
   app.require_subcommand(0, 1);
   bool version = false;
   app.add_flag("--version", version, "print the version and exit");
@@ -609,7 +781,7 @@ int run(int argc, char** argv) {
   std::string out = "sag_dem_out";
   std::optional<std::string> resume_out;
   std::optional<int> threads;
-  bool quiet = false;
+  bool quiet = false, force = false, allow_changed = false, json = false;
   std::string checkpoint;
 
   auto* run_cmd = app.add_subcommand("run", "fill the drum, turn it, measure, write DIR");
@@ -618,19 +790,30 @@ int run(int argc, char** argv) {
   run_cmd->add_option("--max-time", ov.max_time_s, "overrides [run] max_time_s (s)");
   run_cmd->add_option("--average", ov.average_s, "overrides [run] average_s (s)");
   run_cmd->add_option("--out", out, "output folder (default: sag_dem_out)");
+  run_cmd->add_flag("--force", force, "replace the outputs of an earlier run in --out");
   run_cmd->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
-  run_cmd->add_flag("--quiet", quiet, "no progress line");
+  run_cmd->add_flag("--quiet", quiet, "no progress line (the results are printed all the same)");
 
   auto* resume_cmd = app.add_subcommand("resume", "continue a run from its checkpoint");
   resume_cmd->add_option("checkpoint", checkpoint, "checkpoint.sgck of a run")->required();
   resume_cmd->add_option("--out", resume_out, "output folder (default: the checkpoint's)");
+  resume_cmd->add_flag("--force", force, "replace the outputs of an earlier run in --out");
+  resume_cmd->add_flag("--allow-changed-inputs", allow_changed,
+                       "go on although the materials file, mesh or config changed");
   resume_cmd->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
-  resume_cmd->add_flag("--quiet", quiet, "no progress line");
+  resume_cmd->add_flag("--quiet", quiet, "no progress line (the results are printed all the same)");
 
   auto* report_cmd = app.add_subcommand(
-      "report", "write the summary, time series and snapshot of a checkpoint (no stepping)");
+      "report",
+      "print the summary of a checkpoint (no stepping); writes nowhere in the run's folder");
   report_cmd->add_option("checkpoint", checkpoint, "checkpoint.sgck of a run")->required();
-  report_cmd->add_option("--out", resume_out, "output folder (default: the checkpoint's)");
+  report_cmd->add_flag("--json", json, "print summary.json's content instead of the text");
+  report_cmd->add_option("--out", resume_out,
+                         "also write summary, time series and snapshot into this folder (not "
+                         "the run's)");
+  report_cmd->add_flag("--force", force, "replace the outputs of an earlier run in --out");
+  report_cmd->add_flag("--allow-changed-inputs", allow_changed,
+                       "report although the materials file, mesh or config changed");
 
   std::string mesh_out;
   auto* mesh_cmd = app.add_subcommand("mesh", "write the drum mesh of a config (STL, OBJ, VTK)");
@@ -638,6 +821,9 @@ int run(int argc, char** argv) {
   mesh_cmd->add_option("--out", mesh_out, "drum.stl | drum.obj | drum.vtk")->required();
 
   if (const auto code = sagmill::app::parse_command_line(app, argc, argv)) return *code;
+  // report and mesh stop at once on a signal (exit code 3); run and resume catch it and
+  // checkpoint first (catch_signals).
+  sagmill::app::exit_on_interrupt(kTool);
   if (version) {
     sagmill::app::print_version("sag_dem");
     return sagmill::app::kOk;
@@ -647,9 +833,9 @@ int run(int argc, char** argv) {
     return sagmill::app::kBadInput;
   }
   if (threads) omp_set_num_threads(*threads);
-  if (*run_cmd) return cmd_run(config, ov, out, quiet);
-  if (*resume_cmd) return cmd_resume(checkpoint, resume_out, quiet, false);
-  if (*report_cmd) return cmd_resume(checkpoint, resume_out, true, true);
+  if (*run_cmd) return cmd_run(config, ov, out, quiet, force);
+  if (*resume_cmd) return cmd_resume(checkpoint, resume_out, quiet, force, allow_changed);
+  if (*report_cmd) return cmd_report(checkpoint, resume_out, json, force, allow_changed);
   return cmd_mesh(config, mesh_out);
 }
 

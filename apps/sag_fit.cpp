@@ -12,6 +12,7 @@
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/csv.hpp"
 #include "sagmill/io/error.hpp"
+#include "sagmill/io/output_folder.hpp"
 #include "sagmill/io/provenance.hpp"
 #include "sagmill/rsm/prediction.hpp"
 #include "sagmill/rsm/report.hpp"
@@ -53,6 +54,15 @@ int run_fit(const FitArgs& a) {
   if (a.goal != "maximize" && a.goal != "minimize") {
     throw InputError("--goal '" + a.goal + "': allowed: maximize, minimize");
   }
+  // The outputs before any work: never the input, writable (docs/security.md).
+  io::check_output_file(a.out, "--out", {a.data});
+  if (!a.report.empty()) {
+    io::check_output_file(a.report, "--report", {a.data});
+    if (io::same_path(a.report, a.out)) {
+      throw InputError("--report " + a.report + " is the model file --out " + a.out +
+                       ": give each its own file");
+    }
+  }
   const std::string text = io::read_file(a.data, 1ull << 28);
   const auto table = io::parse_csv(text, a.data);
   const auto data = rsm::design_from_table(table, a.factors, a.response);
@@ -75,9 +85,13 @@ int run_fit(const FitArgs& a) {
 
   const auto analysis = rsm::analyse(data, opt);
   const std::string report = rsm::format_report(analysis);
-  // Everything is computed before anything is written: bad input leaves no file behind.
-  io::write_file_atomically(a.out, rsm::model_json(analysis).dump(2) + "\n");
-  if (!a.report.empty()) io::write_file_atomically(a.report, report);
+  // Everything is computed before anything is written: bad input leaves no file behind; a
+  // signal waits until both files are written.
+  {
+    const sagmill::app::DeferInterrupts whole;
+    io::write_file_atomically(a.out, rsm::model_json(analysis).dump(2) + "\n");
+    if (!a.report.empty()) io::write_file_atomically(a.report, report);
+  }
   std::cout << report;
   return sagmill::app::kOk;
 }
@@ -133,7 +147,8 @@ int run_predict(const PredictArgs& a) {
 int run(int argc, char** argv) {
   CLI::App app{
       "sag_fit: response-surface fit with ANOVA, canonical analysis and optimum;\n"
-      "model evaluation with confidence and prediction intervals."};
+      "model evaluation with confidence and prediction intervals.\n"
+      "Exit codes: 0 done, 1 failed, 2 bad input or usage (nothing written)."};
   app.require_subcommand(0, 1);
   bool version = false;
   app.add_flag("--version", version, "print the version and exit");
@@ -163,6 +178,7 @@ int run(int argc, char** argv) {
   predict->add_flag("--json", pa.json, "print JSON");
 
   if (const auto code = sagmill::app::parse_command_line(app, argc, argv)) return *code;
+  sagmill::app::exit_on_interrupt("sag_fit");
   if (version) {
     sagmill::app::print_version("sag_fit");
     return sagmill::app::kOk;

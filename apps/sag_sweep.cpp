@@ -28,6 +28,7 @@
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/csv.hpp"
 #include "sagmill/io/error.hpp"
+#include "sagmill/io/output_folder.hpp"
 #include "sagmill/io/provenance.hpp"
 #include "sagmill/sweep/case_json.hpp"
 #include "sagmill/sweep/journal.hpp"
@@ -48,6 +49,12 @@ using sagmill::InputError;
 constexpr const char* kTool = "sag_sweep";
 constexpr const char* kJournalName = "journal.jsonl";
 constexpr const char* kPlanName = "plan.json";
+
+// What a sweep writes into its folder (the folder policy: a folder holding these without this
+// sweep's plan is another run's).
+const std::vector<std::string> kSweepOutputs = {
+    kPlanName,    kJournalName, "sweep.json",     "optimal_speeds.csv", "nz_curves.csv",
+    "fig6-*.png", "fig7.png",   "plot_sweep.log", ".plot-*.png"};
 
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_signal(int s) {
@@ -332,9 +339,18 @@ int cmd_run(const std::string& config, const std::string& out_arg,
   const auto cases = shard ? sw::select_shard(all, *shard) : all;
   const fs::path out(out_arg);
   const bool root = session.rank() == 0;
+  // The folder policy (docs/security.md): this sweep's own folder is resumed; any other
+  // holding sweep outputs is refused; made and proven writable before any case runs.
+  std::optional<io::OutputFolder> folder;
   if (root) {
     const nlohmann::json this_shard = shard ? nlohmann::json(shard->str()) : nlohmann::json();
-    check_out_dir(out, c.config_hash, &this_shard);
+    io::OutputPolicy policy{"--out", kSweepOutputs, false, "", ""};
+    std::error_code ec;
+    policy.own_run = !out.empty() && fs::exists(out / kPlanName, ec);
+    io::OutputFolder(out, policy).check();
+    check_out_dir(out, c.config_hash, &this_shard);  // a plan of this config and shard
+    folder.emplace(out, policy);
+    folder->prepare();
   }
   quiet = quiet || !isatty(fileno(stderr)) || !root;
   catch_signals();
@@ -386,7 +402,7 @@ int cmd_run(const std::string& config, const std::string& out_arg,
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (!root) return s.interrupted ? sagmill::app::kFailure : 0;
+  if (!root) return s.interrupted ? sagmill::app::kInterrupted : 0;
   if (!quiet) std::fprintf(stderr, "\n");
   // Only the cases of this plan go into the tables (a journal holds nothing else).
   write_outputs(out, journal->cases(), c.config_hash, cases.size(), c.strategy,
@@ -409,7 +425,7 @@ int cmd_run(const std::string& config, const std::string& out_arg,
                  "sag_sweep: interrupted by signal %d; finished cases are in %s; continue with "
                  "the same command\n",
                  static_cast<int>(g_signal), (out / kJournalName).string().c_str());
-    return sagmill::app::kFailure;
+    return sagmill::app::kInterrupted;
   }
   return 0;
 }
@@ -503,6 +519,9 @@ int cmd_merge(const std::vector<std::string>& dirs, const std::string& out_arg, 
   if (fs::exists(out / kJournalName)) {
     throw InputError("--out " + out_arg + " already holds a journal; merge into a new folder");
   }
+  io::OutputFolder folder(out, {"--out", kSweepOutputs, false, "", ""});
+  folder.prepare();  // a new folder (or one without sweep outputs), writable
+  const sagmill::app::DeferInterrupts whole;  // a merged folder is written whole, or not
   // The merged plan: the union of the shards' cases, in plan order.
   std::vector<std::string> sorted;
   for (const auto& k : keys)
@@ -527,6 +546,7 @@ int cmd_merge(const std::vector<std::string>& dirs, const std::string& out_arg, 
 int cmd_report(const std::string& dir, bool plots) {
   const auto plan = read_plan(dir);
   const auto cases = sw::Journal::read(fs::path(dir) / kJournalName, plan["config_hash"]);
+  const sagmill::app::DeferInterrupts whole;  // the tables are written whole, or not
   write_outputs(dir, cases, plan["config_hash"], plan["cases"].size(), plan["strategy"], plots);
   std::printf("sag_sweep report: %zu cases, tables%s in %s\n", cases.size(),
               plots ? " and plots" : "", dir.c_str());
@@ -536,7 +556,8 @@ int cmd_report(const std::string& dir, bool plots) {
 int run(int argc, char** argv) {
   CLI::App app{
       "sag_sweep: the cross-over test (DEM runs over size, number and speed) and the "
-      "optimal speed of each case; shards and MPI for clusters, resumable"};
+      "optimal speed of each case; shards and MPI for clusters, resumable.\n"
+      "Exit codes: 0 done, 1 failed, 2 bad input or usage, 3 interrupted (run it again)."};
   app.require_subcommand(0, 1);
   bool version = false;
   app.add_flag("--version", version, "print the version and exit");
@@ -589,6 +610,9 @@ int run(int argc, char** argv) {
     want_mpi = want_mpi || std::string(argv[k]) == "--mpi";
   sw::MpiSession session(argc, argv, want_mpi);
   if (const auto code = sagmill::app::parse_command_line(app, argc, argv)) return *code;
+  // plan, status, merge and report stop at once on a signal (exit code 3; merge and report
+  // finish their writes first); run catches it and keeps every finished case (catch_signals).
+  sagmill::app::exit_on_interrupt(kTool);
   if (version) {
     sagmill::app::print_version(kTool);
     return sagmill::app::kOk;

@@ -14,6 +14,7 @@
 #include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/analytic/theory_config.hpp"
 #include "sagmill/io/config.hpp"
+#include "sagmill/io/csv.hpp"
 #include "sagmill/io/data_path.hpp"
 #include "sagmill/io/error.hpp"
 #include "sagmill/io/provenance.hpp"
@@ -86,7 +87,8 @@ void print_table(const TheoryInputs& in, const std::vector<BallTrajectory>& rows
 int run(int argc, char** argv) {
   CLI::App app{
       "sag_theory: the paper's §2 ball-trajectory model (Eqs. 1-12), SI units.\n"
-      "With no arguments: the paper's 6 m drum over its swept speed range."};
+      "With no arguments: the paper's 6 m drum over its swept speed range.\n"
+      "Exit codes: 0 done, 1 failed, 2 bad input or usage."};
   std::optional<double> radius, diameter, speed, from, to, step, mass, gravity;
   std::string config_path;
   bool json = false;
@@ -104,6 +106,7 @@ int run(int argc, char** argv) {
   app.add_flag("--json", json, "print JSON instead of a text table");
   app.add_flag("--version", version, "print the version and exit");
   if (const auto code = sagmill::app::parse_command_line(app, argc, argv)) return *code;
+  sagmill::app::exit_on_interrupt("sag_theory");
   if (version) {
     sagmill::app::print_version("sag_theory");
     return 0;
@@ -115,6 +118,27 @@ int run(int argc, char** argv) {
   const auto root = cfg.root();
   const auto tc = sagmill::analytic::read_theory_config(root);
   cfg.reject_unknown_keys();
+
+  // Every option within the range the config's keys have (TheoryRanges).
+  using R = sagmill::analytic::TheoryRanges;
+  const auto check = [](const char* option, const std::optional<double>& v,
+                        const sagmill::io::Range& range, double scale = 1.0) {
+    if (v && !range.contains(*v * scale)) {
+      sagmill::io::Range shown = range;
+      shown.min /= scale;
+      shown.max /= scale;
+      throw InputError(std::string(option) + " " + sagmill::io::format_double(*v) + ": allowed " +
+                       shown.describe());
+    }
+  };
+  check("--radius", radius, R::diameter_m(), 2.0);
+  check("--diameter", diameter, R::diameter_m());
+  check("--speed", speed, R::speed_rad_s());
+  check("--from", from, R::speed_rad_s());
+  check("--to", to, R::speed_rad_s());
+  check("--step", step, R::step_rad_s());
+  check("--mass", mass, R::mass_kg());
+  check("--gravity", gravity, R::gravity_m_s2());
 
   TheoryInputs in;
   in.radius_m = radius ? *radius : (diameter ? *diameter : tc.diameter_m) / 2.0;

@@ -71,6 +71,8 @@ stage_end 3 "response surface (sag_fit)"
 
 stage_start 4 "the drive under sliding mode control, targets from the fit and from Eq. (13) (sag_control)"
 for source in fitted eq13; do
+  # A fresh folder each time: sag_control refuses to mix its outputs with an earlier run's.
+  rm -rf "$out/control/$source"
   mkdir -p "$out/control/$source"
   for scenario in $scenarios; do
     if [[ $source == fitted ]]; then

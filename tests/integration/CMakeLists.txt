@@ -1,6 +1,6 @@
 # Integration tests: the apps run as a user runs them, and the installed package is
 # consumed by an outside CMake project.
-set(SAGMILL_INTEGRATION_SOURCES test_sag_theory.cpp)
+set(SAGMILL_INTEGRATION_SOURCES test_sag_theory.cpp test_faults.cpp)
 foreach(extra test_sag_dem.cpp test_sag_sweep.cpp test_sag_fit.cpp test_sag_control.cpp
               test_pipeline.cpp)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${extra}")

@@ -131,4 +131,151 @@ TEST(SagControl, TuneReportsBeforeAndAfterAndDoesNotGetWorse) {
   EXPECT_EQ(j["generator"]["tool"], "sag_control");
 }
 
+// --- outputs and hostile input (issue 18) -----------------------------------------------------
+
+std::size_t data_rows(const std::filesystem::path& csv) {
+  std::ifstream f(csv);
+  std::size_t n = 0;
+  for (std::string line; std::getline(f, line);)
+    n += !line.empty() && line[0] != '#';
+  return n == 0 ? 0 : n - 1;  // less the header
+}
+
+// Defect 7: --out is checked before any simulation.
+TEST(SagControl, AnUnwritableOutIsRefusedBeforeSimulating) {
+  sagmill::test::TempDir dir;
+  sagmill::io::write_file_atomically(dir / "file", "a file, not a folder");
+  const auto r = run_command(control("run " + data_path("scenarios/paper-start.toml") + " --out " +
+                                     (dir / "file" / "out").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("\nimproved "), std::string::npos) << "it simulated first:\n" << r.out;
+  EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
+}
+
+// Defect 7: the traces kept (and written) are bounded; the metrics are of every sample.
+TEST(SagControl, TracesAreDecimatedToTheBoundAndMetricsStayFullResolution) {
+  sagmill::test::TempDir dir;
+  const std::string sc = data_path("scenarios/paper-start.toml") + " --controller improved";
+  const auto full = run_command(control("run " + sc + " --json --out " + (dir / "a").string()));
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const auto small =
+      run_command(control("run " + sc + " --json --trace-rows 1001 --out " + (dir / "b").string()));
+  ASSERT_EQ(small.exit_code, 0) << small.err;
+  EXPECT_EQ(data_rows(dir / "a" / "paper-start_improved.csv"), 20001u);  // 2 s at 0.1 ms
+  const std::size_t rows = data_rows(dir / "b" / "paper-start_improved.csv");
+  EXPECT_LE(rows, 1001u);
+  EXPECT_GE(rows, 1000u);
+  auto ja = nlohmann::json::parse(full.out)["runs"][0];
+  auto jb = nlohmann::json::parse(small.out)["runs"][0];
+  for (const char* k : {"settling_time_s", "overshoot_pct", "itae", "iae", "chattering_pp_rad_s",
+                        "control_effort_a2_s", "peak_iq_a"}) {
+    EXPECT_EQ(ja[k], jb[k]) << k;
+  }
+  EXPECT_EQ(jb["trace_rows"].get<std::size_t>(), rows);
+  EXPECT_EQ(jb["samples"], ja["samples"]);
+}
+
+// Defect 5: the outputs of an earlier run of the same scenario are refused; --force replaces
+// them; another scenario may share the folder.
+TEST(SagControl, AnEarlierRunOfTheScenarioInTheFolderIsRefusedUnlessForced) {
+  sagmill::test::TempDir dir;
+  const auto out = dir / "out";
+  const std::string sc = data_path("scenarios/paper-start.toml") + " --duration 0.05";
+  ASSERT_EQ(run_command(control("run " + sc + " --out " + out.string())).exit_code, 0);
+  auto r = run_command(control("run " + sc + " --controller pi --out " + out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("paper-start_metrics.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  r = run_command(control("run " + sc + " --controller pi --force --out " + out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out / "paper-start_pi.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out / "paper-start_improved.csv"));  // not mixed in
+  r = run_command(control("run " + data_path("scenarios/paper-low-speed.toml") +
+                          " --duration 0.05 --out " + out.string()));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run_command(control("run " + sc + " --out ''"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+}
+
+// Defect 7: a gradient-based algorithm cannot optimise the gradient-free objective.
+TEST(SagControl, TuneRefusesAGradientBasedAlgorithmAndListsTheAllowedOnes) {
+  const auto r = run_command(control("tune " + data_path("scenarios/paper-high-speed.toml") +
+                                     " --duration 0.5 --max-evals 8 --algorithm LD_LBFGS"));
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("LD_LBFGS"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("LN_BOBYQA"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("LN_COBYLA"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+// Defect 7: a model file of an unknown format or version, with duplicate keys or a missing
+// term is refused.
+TEST(SagControl, BadModelFilesAreRefused) {
+  sagmill::test::TempDir dir;
+  std::ifstream f(data_path("models/paper-eq13.json"));
+  const std::string good((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  auto variant = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  const std::pair<std::string, std::string> cases[] = {
+      {variant("\"format_version\": 1", "\"format_version\": 7"), "format_version"},
+      {variant("\"sagmill-rsm-model\"", "\"sagmill-rsm-model-2\""), "format"},
+      {variant("\"number\": 8.785e-6,", "\"number\": 8.785e-6, \"number\": 1,"), "duplicate"},
+      {variant("\"number^2\": -3.79146e-10,", ""), "number^2"},
+  };
+  for (const auto& [text, expect] : cases) {
+    const auto m = dir / "m.json";
+    sagmill::io::write_file_atomically(m, text);
+    const auto r = run_command(control("run " + data_path("scenarios/paper-start.toml") +
+                                       " --duration 0.05 --model " + m.string()));
+    EXPECT_EQ(r.exit_code, 2) << expect << ": " << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+  }
+}
+
+TEST(SagControl, AFolderGivenAsTheScenarioIsReportedAsAFolder) {
+  sagmill::test::TempDir dir;
+  const auto r = run_command(control("run " + dir.path().string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+}
+
+TEST(SagControl, ExitCodesFollowTheConvention) {
+  EXPECT_EQ(run_command(control("--help")).exit_code, 0);
+  EXPECT_EQ(run_command(control("--version")).exit_code, 0);
+  EXPECT_EQ(run_command(control("")).exit_code, 2);
+  EXPECT_EQ(run_command(control("run --no-such-flag x")).exit_code, 2);
+  const auto full = run_command(
+      control("run " + data_path("scenarios/paper-start.toml") + " --duration 0.05 > /dev/full"));
+  EXPECT_EQ(full.exit_code, 1);
+  EXPECT_NE(full.err.find("standard output"), std::string::npos) << full.err;
+}
+
+// Long runs show their progress on a terminal (here a pseudo-terminal made by script(1)).
+TEST(SagControl, ALongRunShowsItsProgressOnATerminal) {
+  if (run_command("command -v script").exit_code != 0) GTEST_SKIP() << "no script(1)";
+  const auto r = run_command("script -qec '" +
+                             control("run " + data_path("scenarios/paper-start.toml") +
+                                     " --controller improved --duration 60") +
+                             "' /dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("sag_control: improved"), std::string::npos) << r.out.substr(0, 3000);
+}
+
+// SIGINT stops a run between samples: exit code 3, no output, not even the folder it made.
+TEST(SagControl, AnInterruptedRunExitsWith3AndLeavesNothing) {
+  sagmill::test::TempDir dir;
+  const auto out = dir / "out";
+  const auto r =
+      run_command("timeout --preserve-status -s INT 1.5 " +
+                  control("run " + data_path("scenarios/paper-start.toml") +
+                          " --controller improved --duration 300 --out " + out.string()));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("interrupted by signal 2"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "sagmill/io/atomic_file.hpp"
@@ -245,7 +247,8 @@ TEST(SagDem, ResumeFromACheckpointIsBitIdenticalToAnUninterruptedRun) {
   // C: interrupted by SIGINT part way (wherever that falls), then resumed. The signal comes
   // at a fraction of A's own run time, so that a faster engine or machine does not outrun it.
   // A run that finished first (exit 0), or that the signal reached before sag_dem installed
-  // its handler (killed, 128 + SIGINT), proves nothing: the next fraction is tried.
+  // its handler (killed, 128 + SIGINT), proves nothing: the next fraction is tried. An
+  // interrupted run exits with 3.
   fs::path c_dir;
   int tried = 0;
   for (const double fraction : {0.5, 0.3, 0.7, 0.2, 0.85}) {
@@ -253,7 +256,7 @@ TEST(SagDem, ResumeFromACheckpointIsBitIdenticalToAnUninterruptedRun) {
     auto c = run_command(
         "timeout --preserve-status -s INT " + std::to_string(fraction * a_seconds) + " " +
         dem("run " + cfg.string() + speed + " --out " + out.string() + " --quiet"));
-    if (c.exit_code != 1) continue;
+    if (c.exit_code != 3) continue;  // 3: interrupted (docs/security.md)
     EXPECT_NE(c.err.find("interrupted by signal"), std::string::npos) << c.err;
     ASSERT_TRUE(fs::exists(out / "checkpoint.sgck")) << c.err;
     c_dir = out;
@@ -386,6 +389,280 @@ TEST(SagDem, VtkFramesAndSnapshotAreWritten) {
       run_command("/usr/bin/python3 -c 'import matplotlib'").exit_code == 0) {
     EXPECT_TRUE(fs::exists(dir / "o" / "snapshot.png")) << r.err;
   }
+}
+
+// --- outputs, inputs and exit codes under faults (issue 18) -----------------------------------
+
+// Every file under `dir` (relative path → bytes).
+std::map<std::string, std::string> snapshot_of(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = read(e.path());
+  }
+  return files;
+}
+
+std::string short_run_config(const std::string& output = "") {
+  return replaced(small_config(output), "max_time_s = 2.5\naverage_s = 1.0",
+                  "max_time_s = 0.6\naverage_s = 0.3");
+}
+
+// Defect 1: a read-only verb writes nowhere in the run's folder.
+TEST(SagDem, ReportOfAFinishedRunLeavesItsFolderByteForByteAsItWas) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg, short_run_config("[output]\nvtk_interval_s = 0.25\npng = false\n"
+                            "checkpoint_interval_s = 0.2\n"));
+  const fs::path run = dir / "run";
+  auto a = run_command(dem("run " + cfg.string() + " --out " + run.string() + " --quiet"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const fs::path ck = run / "checkpoint.sgck";
+  ASSERT_TRUE(fs::exists(ck));
+  const auto before = snapshot_of(run);
+  const auto r = run_command(dem("report " + ck.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("NZ all"), std::string::npos) << r.out;  // the report, on stdout
+  EXPECT_TRUE(snapshot_of(run) == before) << "report modified the run's folder";
+  // As JSON on stdout: the summary a run writes, marked as a checkpoint's state.
+  const auto rj = run_command(dem("report " + ck.string() + " --json"));
+  ASSERT_EQ(rj.exit_code, 0) << rj.err;
+  const auto j = nlohmann::json::parse(rj.out);
+  EXPECT_TRUE(j["steady_state"]["interrupted"].get<bool>());
+  EXPECT_TRUE(j.contains("probes"));
+  // --out must be another folder than the run's.
+  const auto same = run_command(dem("report " + ck.string() + " --out " + run.string()));
+  EXPECT_EQ(same.exit_code, 2);
+  EXPECT_NE(same.err.find("the run's own folder"), std::string::npos) << same.err;
+  const auto same2 =
+      run_command(dem("report " + ck.string() + " --out " + (run / "." / "").string()));
+  EXPECT_EQ(same2.exit_code, 2);
+  EXPECT_TRUE(snapshot_of(run) == before) << "report modified the run's folder";
+  const auto other = run_command(dem("report " + ck.string() + " --out " + (dir / "r").string()));
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_TRUE(fs::exists(dir / "r" / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "r" / "timeseries.csv"));
+  EXPECT_FALSE(fs::exists(dir / "r" / "checkpoint.sgck"));
+  EXPECT_TRUE(snapshot_of(run) == before);
+}
+
+// Defect 2: resume refuses a run whose inputs changed, naming the file.
+TEST(SagDem, ResumeRefusesChangedInputsAndNamesTheFile) {
+  TempDir dir;
+  const fs::path materials = dir / "materials.toml";
+  const std::string original = read(data_path("materials/paper-table1.toml"));
+  sagmill::io::write_file_atomically(materials, original);
+  const fs::path cfg = dir / "c.toml";
+  const std::string text = replaced(
+      short_run_config("[output]\nvtk = false\npng = false\ncheckpoint_interval_s = 0.2\n"),
+      data_path("materials/paper-table1.toml"), materials.string());
+  sagmill::io::write_file_atomically(cfg, text);
+  const fs::path run = dir / "run";
+  auto a = run_command(dem("run " + cfg.string() + " --out " + run.string() + " --quiet"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  // The summary names every file the run read, with its hash.
+  const auto j = nlohmann::json::parse(read(run / "summary.json"));
+  ASSERT_TRUE(j.contains("inputs")) << j.dump(2).substr(0, 400);
+  bool has_materials = false;
+  for (const auto& f : j["inputs"]) {
+    if (f["role"] == "materials") {
+      has_materials = true;
+      EXPECT_EQ(f["path"], materials.string());
+      EXPECT_EQ(f["hash"].get<std::string>().rfind("fnv1a64:", 0), 0u);
+    }
+  }
+  EXPECT_TRUE(has_materials) << j["inputs"].dump();
+  const fs::path ck = run / "checkpoint.sgck";
+  // Unchanged inputs: resume goes on.
+  auto same =
+      run_command(dem("resume " + ck.string() + " --out " + (dir / "same").string() + " --quiet"));
+  EXPECT_EQ(same.exit_code, 0) << same.err;
+  // The materials file edited (another restitution): refused, the file named.
+  const std::string physics = replaced(original, "restitution = 0.5", "restitution = 0.8");
+  ASSERT_NE(physics, original);
+  sagmill::io::write_file_atomically(materials, physics);
+  const auto before = snapshot_of(run);
+  auto r = run_command(dem("resume " + ck.string() + " --quiet"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(materials.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("changed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--allow-changed-inputs"), std::string::npos) << r.err;
+  EXPECT_TRUE(snapshot_of(run) == before);
+  // Told otherwise, it goes on (and says so).
+  r = run_command(dem("resume " + ck.string() + " --quiet --allow-changed-inputs --out " +
+                      (dir / "allowed").string()));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("changed"), std::string::npos) << r.err;
+  // The config file edited after the run began: refused too.
+  sagmill::io::write_file_atomically(materials, original);
+  sagmill::io::write_file_atomically(cfg, text + "# edited\n");
+  r = run_command(dem("resume " + ck.string() + " --quiet --out " + (dir / "cfg").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(cfg.string()), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "cfg"));
+}
+
+// Defect 5: an output folder of another run is refused (which files, how to overwrite or
+// resume); --force replaces that run's outputs, leaving none of its frames.
+TEST(SagDem, AFolderHoldingAnotherRunsOutputsIsRefusedAndForceReplacesThem) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg, short_run_config("[output]\nvtk_interval_s = 0.1\npng = false\n"
+                            "checkpoint_interval_s = 0.2\n"));
+  const fs::path out = dir / "out";
+  auto a = run_command(dem("run " + cfg.string() + " --out " + out.string() + " --quiet"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_TRUE(fs::exists(out / "vtk" / "particles_000006.vtk"));
+  sagmill::io::write_file_atomically(out / "notes.txt", "mine");
+  const auto before = snapshot_of(out);
+  auto r = run_command(dem("run " + cfg.string() + " --out " + out.string() + " --quiet"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("summary.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sag_dem resume"), std::string::npos) << r.err;
+  EXPECT_TRUE(snapshot_of(out) == before);
+  // --force: the earlier run's outputs go (all of its frames, its checkpoint), not other files.
+  sagmill::io::write_file_atomically(
+      cfg, short_run_config("[output]\nvtk_interval_s = 0.5\npng = false\n"));
+  r = run_command(dem("run " + cfg.string() + " --out " + out.string() + " --quiet --force"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "vtk" / "particles_000001.vtk"));
+  EXPECT_FALSE(fs::exists(out / "vtk" / "particles_000006.vtk"));
+  EXPECT_FALSE(fs::exists(out / "checkpoint.sgck"));  // this run wrote none
+  EXPECT_EQ(read(out / "notes.txt"), "mine");
+}
+
+TEST(SagDem, AnEmptyOutPathOrTheCurrentFolderIsRefused) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(cfg, short_run_config("[output]\nvtk = false\npng = false\n"));
+  fs::create_directories(dir / "cwd");
+  auto r = run_command("cd " + (dir / "cwd").string() + " && " +
+                       dem("run " + cfg.string() + " --out '' --quiet"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  r = run_command("cd " + (dir / "cwd").string() + " && " +
+                  dem("run " + cfg.string() + " --out . --quiet"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("current folder"), std::string::npos) << r.err;
+  r = run_command("cd " + (dir / "cwd").string() + " && " +
+                  dem("run " + cfg.string() + " --out " + (dir / "cwd").string() + " --quiet"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(fs::is_empty(dir / "cwd"));
+}
+
+// Errors found only once the run is set up (here the mill's own check of a periodic slice)
+// leave no folder behind.
+TEST(SagDem, AnErrorFoundAfterTheChecksLeavesNoFolderBehind) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg, short_run_config("[output]\npng = false\n"
+                            "[slice]\nenabled = true\nlength_m = 0.1\nperiodic = true\n"));
+  const auto r = run_command(dem("run " + cfg.string() + " --out " + (dir / "o").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("periodic slice"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o"));
+}
+
+// A checkpoint write killed half way (SIGKILL) leaves its temporary file; the next start in
+// that folder removes it (when its process is gone) and leaves a live writer's alone.
+TEST(SagDem, TemporaryFilesOfAKilledWriteAreRemovedAtTheNextStart) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg, short_run_config("[output]\nvtk = false\npng = false\ncheckpoint_interval_s = 0.2\n"));
+  const fs::path run = dir / "run";
+  auto a = run_command(dem("run " + cfg.string() + " --out " + run.string() + " --quiet"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  // pid 999999999 is above any pid_max: that writer is gone.
+  const fs::path dead = run / ".checkpoint.sgck.tmp.999999999.5f3a";
+  const fs::path live = run / (".summary.json.tmp." + std::to_string(::getpid()) + ".77");
+  sagmill::io::write_file_atomically(dead, "half a checkpoint");
+  sagmill::io::write_file_atomically(live, "being written");
+  auto r = run_command(dem("resume " + (run / "checkpoint.sgck").string() + " --quiet"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(live));
+}
+
+// Defect 9: results go to stdout whether or not it is a terminal, --quiet or not; a run that
+// did not settle says so on stderr.
+TEST(SagDem, PrintsItsResultsToABatchLogAndSaysWhenItDidNotSettle) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg, replaced(short_run_config("[output]\nvtk = false\npng = false\n"),
+                    "relative_tolerance = 0.2", "relative_tolerance = 1e-9"));
+  for (const std::string quiet : {"", " --quiet"}) {
+    const auto r = run_command(dem("run " + cfg.string() + " --out " +
+                                   (dir / ("o" + std::to_string(quiet.size()))).string() + quiet));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("NZ all"), std::string::npos) << quiet << ": " << r.out;
+    EXPECT_NE(r.out.find("power"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("NOT SETTLED"), std::string::npos) << r.out;
+    EXPECT_NE(r.err.find("DID NOT SETTLE"), std::string::npos) << quiet << ": " << r.err;
+    EXPECT_EQ(r.err.find("\r"), std::string::npos) << "a progress line in a log";
+  }
+}
+
+// Defect 8: the config's speed is checked up front against the range --speed has.
+TEST(SagDem, AConfigSpeedOutOfRangeIsRefusedUpFrontLikeTheOption) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg, replaced(short_run_config(), "omega_rad_s = 3.0", "omega_rad_s = 1e6"));
+  const auto r = run_command(dem("run " + cfg.string() + " --out " + (dir / "o").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("omega_rad_s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("allowed range"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o"));
+}
+
+TEST(SagDem, AFolderGivenAsAnInputFileIsReportedAsAFolder) {
+  TempDir dir;
+  fs::create_directories(dir / "cfg.toml");
+  auto r =
+      run_command(dem("run " + (dir / "cfg.toml").string() + " --out " + (dir / "o").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+  r = run_command(dem("resume " + (dir / "cfg.toml").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+  r = run_command(dem("run " + (dir / "nothing.toml").string() + " --out " + (dir / "o").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+}
+
+// Defect 8: an unwritable output is a clear message and exit code 2, before any work.
+TEST(SagDem, AnUnwritableOutputIsRefusedBeforeTheWorkWithExitCode2) {
+  TempDir dir;
+  sagmill::io::write_file_atomically(dir / "file", "a file, not a folder");
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(cfg, short_run_config("[output]\nvtk = false\npng = false\n"));
+  auto r = run_command(dem("mesh --out " + (dir / "file" / "drum.stl").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
+  r = run_command(dem("run " + cfg.string() + " --out " + (dir / "file" / "o").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("filling"), std::string::npos) << "the work started: " << r.err;
+  if (fs::is_directory("/sys/kernel")) {  // read-only even for root
+    r = run_command(dem("run " + cfg.string() + " --out /sys/kernel/sagmill-test"));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+  }
+}
+
+TEST(SagDem, ExitCodesFollowTheConvention) {
+  EXPECT_EQ(run_command(dem("--help")).exit_code, 0);
+  EXPECT_EQ(run_command(dem("--version")).exit_code, 0);
+  EXPECT_EQ(run_command(dem("")).exit_code, 2);  // no command
+  EXPECT_EQ(run_command(dem("run --no-such-flag")).exit_code, 2);
+  EXPECT_EQ(run_command(dem("frobnicate")).exit_code, 2);
+  // 1 (a failed run) and 3 (interrupted) are tested by the runs above.
 }
 
 }  // namespace

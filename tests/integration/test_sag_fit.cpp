@@ -216,4 +216,159 @@ TEST(SagFit, PlotScriptWritesSurfaceAndContourPngs) {
   EXPECT_NE(bad.err.find("no factor 'speed'"), std::string::npos) << bad.err;
 }
 
+// --- outputs and hostile input (issue 18) -----------------------------------------------------
+
+// Defect 6: --out naming the input CSV (however spelt) would overwrite the data: refused.
+TEST(SagFit, OutNamingItsOwnInputIsRefusedAndTheDataStays) {
+  TempDir dir;
+  const auto csv = dir / "data.csv";
+  const std::string data = sagmill::io::read_file(demo_csv());
+  sagmill::io::write_file_atomically(csv, data);
+  for (const std::string& out : {csv.string(), (dir / "." / "data.csv").string(),
+                                 (dir / "sub" / ".." / "data.csv").string()}) {
+    fs::create_directories(dir / "sub");
+    const auto r = run_command(fit_command(csv.string(), out));
+    EXPECT_EQ(r.exit_code, 2) << out << ": " << r.err;
+    EXPECT_NE(r.err.find("input"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << out;
+    EXPECT_EQ(sagmill::io::read_file(csv), data) << out;
+  }
+  const auto rep = run_command(
+      fit_command(csv.string(), (dir / "m.json").string(), "--report '" + csv.string() + "'"));
+  EXPECT_EQ(rep.exit_code, 2) << rep.err;
+  EXPECT_EQ(sagmill::io::read_file(csv), data);
+  EXPECT_FALSE(fs::exists(dir / "m.json"));
+  const auto both = run_command(fit_command(csv.string(), (dir / "m.json").string(),
+                                            "--report '" + (dir / "m.json").string() + "'"));
+  EXPECT_EQ(both.exit_code, 2) << both.err;
+  EXPECT_FALSE(fs::exists(dir / "m.json"));
+}
+
+// Defect 6: a factor named like a term key (u^2, a*b, intercept) cannot be read back.
+TEST(SagFit, AFactorNameThatCollidesWithTermKeysIsRefused) {
+  TempDir dir;
+  const auto csv = dir / "data.csv";
+  std::string text = "u^2,v,v_op_rad_s\n";
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      text += std::to_string(i) + "," + std::to_string(j) + "," +
+              std::to_string(1.0 + 0.1 * i - 0.05 * j + 0.01 * i * j + 0.003 * ((i + j) % 2)) +
+              "\n";
+  sagmill::io::write_file_atomically(csv, text);
+  const auto out = dir / "m.json";
+  const auto r = run_command(fit_command(csv.string(), out.string(), "", "u^2,v"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("'u^2'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("term"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Defect 6 and 8: an unwritable --report (or --out) fails before anything is written, with a
+// clear message and exit code 2.
+TEST(SagFit, AnUnwritableOutputFailsBeforeAnythingIsWritten) {
+  TempDir dir;
+  sagmill::io::write_file_atomically(dir / "file", "a file, not a folder");
+  const auto out = dir / "m.json";
+  auto r = run_command(fit_command(demo_csv(), out.string(),
+                                   "--report '" + (dir / "file" / "r.txt").string() + "'"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--report"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(r.out.empty());
+  r = run_command(fit_command(demo_csv(), (dir / "file" / "m.json").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
+  r = run_command(fit_command(demo_csv(), dir.path().string()));  // a folder
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+}
+
+// Defect 8: a folder given as the data file is called a folder, not a missing file.
+TEST(SagFit, AFolderGivenAsTheInputIsReportedAsAFolder) {
+  TempDir dir;
+  fs::create_directories(dir / "data.csv");
+  auto r = run_command(fit_command((dir / "data.csv").string(), (dir / "m.json").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+  r = run_command(app_path("sag_fit") + " predict --model '" + (dir / "data.csv").string() +
+                  "' --set a=1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+}
+
+// Defect 8: data at ±1e308 overflow the fit: refused, never a model of inf/null with exit 0.
+TEST(SagFit, DataThatOverflowTheFitAreRefused) {
+  TempDir dir;
+  const auto csv = dir / "data.csv";
+  std::string text = "size_mm,number,v_op_rad_s\n";
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      text += std::to_string(i) + "e307," + std::to_string(j - 2) + "e307," +
+              (i % 2 ? "1e308" : "-1e308") + "\n";
+  sagmill::io::write_file_atomically(csv, text);
+  const auto out = dir / "m.json";
+  const auto r = run_command(fit_command(csv.string(), out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.out.substr(0, 2000) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(r.out.find("inf"), std::string::npos);
+  // A prediction that overflows is refused too.
+  const auto model = sagmill::test::data_path("models/paper-eq13.json");
+  const auto p = run_command(app_path("sag_fit") + " predict --model '" + model +
+                             "' --set number=1e300,size_mm=60 --json");
+  EXPECT_EQ(p.exit_code, 2) << p.out << p.err;
+  EXPECT_EQ(p.out.find("null"), std::string::npos) << p.out;
+}
+
+// Model files of another format or version, with duplicate keys or a missing term.
+TEST(SagFit, PredictRefusesModelFilesOfAnotherFormatDuplicateKeysOrAMissingTerm) {
+  TempDir dir;
+  const std::string good =
+      sagmill::io::read_file(sagmill::test::data_path("models/paper-eq13.json"));
+  auto variant = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) t.replace(at, from.size(), to);
+    return t;
+  };
+  const struct {
+    const char* name;
+    std::string text;
+    const char* expect;
+  } cases[] = {
+      {"format", variant("\"sagmill-rsm-model\"", "\"other-model\""), "format"},
+      {"version", variant("\"format_version\": 1", "\"format_version\": 2"), "format_version"},
+      {"duplicate key",
+       variant("\"intercept\": 1.52698,", "\"intercept\": 1.52698, \"intercept\": 9,"),
+       "duplicate key"},
+      {"missing term",
+       variant("\"number^2\": -3.79146e-10,\n    \"size_mm^2\": 1.69618e-7",
+               "\"number^2\": -3.79146e-10"),
+       "size_mm^2"},
+  };
+  for (const auto& c : cases) {
+    const auto m = dir / "m.json";
+    sagmill::io::write_file_atomically(m, c.text);
+    const auto r = run_command(app_path("sag_fit") + " predict --model '" + m.string() +
+                               "' --set number=9000,size_mm=60");
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.out << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
+  }
+}
+
+TEST(SagFit, ExitCodesFollowTheConvention) {
+  EXPECT_EQ(run_command(app_path("sag_fit") + " --help").exit_code, 0);
+  EXPECT_EQ(run_command(app_path("sag_fit") + " --version").exit_code, 0);
+  EXPECT_EQ(run_command(app_path("sag_fit")).exit_code, 2);
+  EXPECT_EQ(run_command(app_path("sag_fit") + " fit").exit_code, 2);
+  // Standard output that cannot be written (a full disk) is a failed run, said on stderr.
+  const auto model = sagmill::test::data_path("models/paper-eq13.json");
+  const auto r = run_command(app_path("sag_fit") + " predict --model '" + model +
+                             "' --set number=9000,size_mm=60 > /dev/full");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("standard output"), std::string::npos) << r.err;
+}
+
 }  // namespace

@@ -332,4 +332,80 @@ TEST(SagSweep, BadCommandLinesAreRefusedWithoutWriting) {
   }
 }
 
+// --- output folder, signals and exit codes (issue 18) -------------------------------------------
+
+// SIGINT: the running case finishes or is dropped, the journal keeps every recorded one, and
+// the exit code is 3 (interrupted); the same command continues.
+TEST(SagSweep, AnInterruptedSweepExitsWith3AndTheSameCommandContinues) {
+  const fs::path& ref = reference();
+  TempDir dir;
+  const fs::path out = dir / "int";
+  const std::string cmd =
+      sweep("run " + kSmall + " --out " + out.string() + " --threads 1 --no-plots --quiet");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + cmd + " > /dev/null 2>&1").c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  bool sent = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    if (fs::exists(out / "journal.jsonl") && lines_of(out / "journal.jsonl") >= 2) {
+      sent = kill(pid, SIGINT) == 0;
+      break;
+    }
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(sent) << "the sweep finished before it could be interrupted";
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  if (lines_of(out / "journal.jsonl") < 1u + 4u) {
+    EXPECT_EQ(WEXITSTATUS(status), 3);
+  }
+  const auto r = run_command(cmd);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_tables(ref, out);
+}
+
+TEST(SagSweep, TheOutputFolderPolicyHolds) {
+  TempDir dir;
+  fs::create_directories(dir / "cwd");
+  // Not the current folder, not an empty path.
+  auto r = run_command("cd " + (dir / "cwd").string() + " && " +
+                       sweep("run " + kSmall + " --out . --no-plots"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("current folder"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir / "cwd"));
+  r = run_command("cd " + (dir / "cwd").string() + " && " +
+                  sweep("run " + kSmall + " --out '' --no-plots"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir / "cwd"));
+  // A folder holding sweep outputs without a plan (another run's) is refused.
+  sagmill::io::write_file_atomically(dir / "other" / "journal.jsonl", "{}\n");
+  r = run_command(sweep("run " + kSmall + " --out " + (dir / "other").string() + " --no-plots"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("journal.jsonl"), std::string::npos) << r.err;
+  // An unwritable folder: exit 2 with a clear message, before any case runs.
+  sagmill::io::write_file_atomically(dir / "file", "x");
+  r = run_command(
+      sweep("run " + kSmall + " --out " + (dir / "file" / "o").string() + " --no-plots"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+}
+
+TEST(SagSweep, ExitCodesFollowTheConvention) {
+  EXPECT_EQ(run_command(sweep("--help")).exit_code, 0);
+  EXPECT_EQ(run_command(sweep("--version")).exit_code, 0);
+  EXPECT_EQ(run_command(sweep("")).exit_code, 2);
+  TempDir dir;
+  const auto r = run_command(sweep("plan " + dir.path().string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+}
+
 }  // namespace

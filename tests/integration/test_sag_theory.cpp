@@ -74,4 +74,40 @@ TEST(SagTheory, UnknownConfigKeyIsRejectedWithSuggestion) {
   EXPECT_NE(r.err.find("did you mean 'drum.diameter_m'"), std::string::npos) << r.err;
 }
 
+// Defect 8: extreme inputs are refused up front; no inf or null is ever printed with exit 0.
+TEST(SagTheory, ExtremeInputsAreRefusedNeverPrintedAsInfOrNull) {
+  const std::string theory = app_path("sag_theory");
+  for (const std::string args :
+       {"--radius 1e308 --speed 1e-200", "--radius 1e-300 --speed 1", "--mass 1e308 --speed 1.5",
+        "--gravity 1e308 --speed 1.5", "--gravity 1e-300 --speed 0", "--speed 1e-320",
+        "--from 0 --to 1e308 --step 1e300", "--radius 3 --speed 1.5 --mass 1e-320"}) {
+    for (const std::string json : {"", " --json"}) {
+      const auto r = run_command(theory + " " + args + json);
+      EXPECT_EQ(r.exit_code, 2) << args << json << ": " << r.out << r.err;
+      EXPECT_EQ(r.out.find("inf"), std::string::npos) << args << ": " << r.out;
+      EXPECT_EQ(r.out.find("null"), std::string::npos) << args << ": " << r.out;
+      EXPECT_FALSE(r.err.empty()) << args;
+    }
+  }
+  sagmill::test::TempDir dir;
+  const auto cfg = dir / "big.toml";
+  sagmill::io::write_file_atomically(cfg, "[drum]\ndiameter_m = 1e308\n");
+  const auto r = run_command(theory + " --config " + cfg.string() + " --json");
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("drum.diameter_m"), std::string::npos) << r.err;
+}
+
+TEST(SagTheory, ExitCodesFollowTheConvention) {
+  EXPECT_EQ(run_command(app_path("sag_theory") + " --help").exit_code, 0);
+  EXPECT_EQ(run_command(app_path("sag_theory") + " --version").exit_code, 0);
+  sagmill::test::TempDir dir;
+  const auto r = run_command(app_path("sag_theory") + " --config " + dir.path().string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+  // Standard output that cannot be written is a failed run, said on stderr.
+  const auto full = run_command(app_path("sag_theory") + " > /dev/full");
+  EXPECT_EQ(full.exit_code, 1);
+  EXPECT_NE(full.err.find("standard output"), std::string::npos) << full.err;
+}
+
 }  // namespace
