@@ -43,12 +43,23 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return prev[b.size()];
 }
 
+// The value as the message shows it. Tables, arrays and floats are never handed to toml++'s
+// formatter: its width estimate casts log10 of a float to size_t, undefined behaviour for
+// inf and nan (found by tests/fuzz/fuzz_config: `w = { y = [-inf] }` for a number key).
 std::string describe_node(const toml::node& node) {
+  if (const toml::table* t = node.as_table()) {
+    return "a table of " + std::to_string(t->size()) + (t->size() == 1 ? " key" : " keys");
+  }
+  if (const toml::array* a = node.as_array()) {
+    return "an array of " + std::to_string(a->size()) + (a->size() == 1 ? " element" : " elements");
+  }
+  if (const auto d = node.value_exact<double>()) return format_double(*d);
   std::ostringstream out;
   node.visit([&out](const auto& value) {
     if constexpr (toml::is_string<decltype(value)>) {
       out << '"' << value.get() << '"';
-    } else {
+    } else if constexpr (!toml::is_container<decltype(value)> &&
+                         !toml::is_floating_point<decltype(value)>) {
       out << value;
     }
   });
@@ -108,6 +119,152 @@ std::string describe_int_range(std::int64_t min, std::int64_t max) {
   if (lo && !hi) return ">= " + format_int(min);
   if (!lo && hi) return "<= " + format_int(max);
   return "[" + format_int(min) + ", " + format_int(max) + "]";
+}
+
+// toml++ 3.3 (Debian 12) reaches __builtin_unreachable() — undefined behaviour — when it asks
+// whether a non-ASCII character is whitespace (upstream marzer/tomlplusplus#190 and #295; found
+// here by tests/fuzz/fuzz_config). It asks wherever it reads a bare key or value, or blanks:
+// everywhere but inside strings and comments, where no non-ASCII character is valid TOML. So
+// the text is lexed here as TOML is (keys, = and values, headers, arrays, inline tables,
+// strings, comments) and a non-ASCII character outside a string or comment is refused with
+// its line and column before the parser sees it. A quote opens a string only where a key or
+// value may begin; elsewhere (2["§) it is one more character of a bare token, as the parser
+// reads it. Inside strings: a non-ASCII character after a backslash (never an escape) and the
+// first character after a line-ending backslash (valid, but mishandled) are refused too.
+void refuse_what_toml_cannot_read(std::string_view t, const std::string& source) {
+  std::size_t line = 1, col = 1, i = 0;
+  const auto fail = [&](const std::string& what) {
+    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what);
+  };
+  const auto advance = [&](std::size_t n = 1) {
+    for (std::size_t k = 0; k < n && i < t.size(); ++k, ++i) {
+      if (t[i] == '\n') {
+        ++line;
+        col = 1;
+      } else if ((static_cast<unsigned char>(t[i]) & 0xC0) != 0x80) {
+        ++col;  // columns count characters, not UTF-8 continuation bytes
+      }
+    }
+  };
+  const auto at = [&](std::string_view s) { return t.substr(i, s.size()) == s; };
+  const auto high = [&](std::size_t k) {
+    return k < t.size() && static_cast<unsigned char>(t[k]) >= 0x80;
+  };
+  // Basic strings: escapes, and line-ending backslashes in multi-line ones.
+  const auto basic_string = [&](bool multi) {
+    advance(multi ? 3 : 1);
+    while (i < t.size() && !(multi ? at("\"\"\"") : (t[i] == '"' || t[i] == '\n'))) {
+      if (t[i] != '\\') {
+        advance();
+        continue;
+      }
+      std::size_t j = i + 1;
+      while (multi && j < t.size() && (t[j] == ' ' || t[j] == '\t'))
+        ++j;
+      if (high(j)) {
+        advance(j - i);
+        fail("a non-ASCII character after a backslash in a string (not an escape)");
+      }
+      if (multi && j < t.size() && (t[j] == '\n' || t[j] == '\r')) {
+        advance();  // the backslash, then the blanks and line breaks it swallows
+        while (i < t.size() && (t[i] == ' ' || t[i] == '\t' || t[i] == '\r' || t[i] == '\n'))
+          advance();
+        if (high(i)) {
+          fail(
+              "a non-ASCII character right after a line-ending backslash in a multi-line "
+              "string (the TOML parser mishandles it); write it as a \\u escape");
+        }
+        continue;
+      }
+      advance(j < t.size() && t[j] == '\n' ? 1 : 2);
+    }
+    advance(multi ? 3 : (i < t.size() && t[i] == '"' ? 1 : 0));
+  };
+  const auto literal_string = [&](bool multi) {
+    advance(multi ? 3 : 1);
+    while (i < t.size() && !(multi ? at("'''") : (t[i] == '\'' || t[i] == '\n')))
+      advance();
+    advance(multi ? 3 : (i < t.size() && t[i] == '\'' ? 1 : 0));
+  };
+  // Where the lexer is: a key of a line, a [header], the value of a line, an array, a key or
+  // a value of an inline table.
+  enum class Ctx { line_key, header, line_value, array, inline_key, inline_value };
+  std::vector<Ctx> ctx{Ctx::line_key};
+  bool token_start = true;  // a key, value or string may begin here
+  const auto in_key = [&] {
+    return ctx.back() == Ctx::line_key || ctx.back() == Ctx::header ||
+           ctx.back() == Ctx::inline_key;
+  };
+  while (i < t.size()) {
+    const char c = t[i];
+    if (c == ' ' || c == '\t' || c == '\r') {
+      advance();
+    } else if (c == '\n') {
+      if (ctx.back() == Ctx::line_key || ctx.back() == Ctx::line_value ||
+          ctx.back() == Ctx::header) {
+        ctx.assign(1, Ctx::line_key);
+      }
+      token_start = true;
+      advance();
+    } else if (c == '#') {
+      while (i < t.size() && t[i] != '\n')
+        advance();
+    } else if ((c == '"' || c == '\'') && token_start) {
+      const bool multi = at(c == '"' ? "\"\"\"" : "'''");
+      if (c == '"') {
+        basic_string(multi);
+      } else {
+        literal_string(multi);
+      }
+      token_start = false;
+    } else if ((c == '[' || c == '{') && token_start) {
+      if (ctx.back() == Ctx::line_key && c == '[') {
+        ctx.back() = Ctx::header;
+      } else if (ctx.back() == Ctx::header && c == '[') {
+        // the second bracket of [[an array of tables]]
+      } else if (!in_key()) {
+        ctx.push_back(c == '[' ? Ctx::array : Ctx::inline_key);
+      }
+      advance();
+    } else if (c == ']' || c == '}') {
+      if (ctx.size() > 1 &&
+          (c == ']' ? ctx.back() == Ctx::array
+                    : ctx.back() == Ctx::inline_key || ctx.back() == Ctx::inline_value)) {
+        ctx.pop_back();
+      }
+      token_start = false;
+      advance();
+    } else if (c == '=') {
+      if (ctx.back() == Ctx::line_key) ctx.back() = Ctx::line_value;
+      if (ctx.back() == Ctx::inline_key) ctx.back() = Ctx::inline_value;
+      token_start = true;
+      advance();
+    } else if (c == ',') {
+      if (ctx.back() == Ctx::inline_value) ctx.back() = Ctx::inline_key;
+      token_start = true;
+      advance();
+    } else if (c == '.' && in_key()) {
+      token_start = true;
+      advance();
+    } else {
+      // A bare token (a key, number, boolean, date, or anything else the parser reads as
+      // one) up to a delimiter; quotes and brackets inside it are characters of it.
+      const std::string_view stop =
+          in_key() ? std::string_view(" \t\r\n=.]#,}[\"'") : std::string_view(" \t\r\n,]}#");
+      // It holds at least the character here (a quote that opens no string, say).
+      bool first = true;
+      while (i < t.size() && (first || stop.find(t[i]) == std::string_view::npos)) {
+        first = false;
+        if (high(i)) {
+          fail(
+              "a non-ASCII character outside a string or comment (TOML allows them only in "
+              "strings and comments; quote a key that needs one)");
+        }
+        advance();
+      }
+      token_start = false;
+    }
+  }
 }
 
 }  // namespace
@@ -414,6 +571,7 @@ Config Config::parse(std::string_view text, std::string source) {
     cfg.state_->recording = true;
     active_capture->states_.push_back(cfg.state_);
   }
+  refuse_what_toml_cannot_read(cfg.state_->text, cfg.state_->source);
   try {
     cfg.state_->table = toml::parse(cfg.state_->text, cfg.state_->source);
   } catch (const toml::parse_error& e) {

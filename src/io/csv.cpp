@@ -11,8 +11,19 @@
 namespace sagmill::io {
 namespace {
 
-std::string quote_if_needed(std::string_view cell) {
-  if (cell.find_first_of(",\"\n\r") == std::string_view::npos) return std::string(cell);
+// Quoted when parse_csv would not read the cell back as it is: a separator, quote or line
+// break in it, blanks at either end (trimmed from unquoted cells), a '#' at the start of a
+// line (a comment), or a row that would be a blank line (skipped). Found by fuzz_csv's round
+// trip (tests/fuzz).
+std::string quote_if_needed(std::string_view cell, bool first, bool only) {
+  const bool blank_ends = !cell.empty() && (cell.front() == ' ' || cell.front() == '\t' ||
+                                            cell.back() == ' ' || cell.back() == '\t');
+  const bool comment = first && !cell.empty() && cell.front() == '#';
+  const bool blank_line = only && cell.find_first_not_of(" \t\r") == std::string_view::npos;
+  if (cell.find_first_of(",\"\n\r") == std::string_view::npos && !blank_ends && !comment &&
+      !blank_line) {
+    return std::string(cell);
+  }
   std::string out = "\"";
   for (const char c : cell) {
     if (c == '"') out += '"';
@@ -165,7 +176,7 @@ void CsvWriter::row(const std::vector<std::string>& cells) {
   }
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (i) body_ += ',';
-    body_ += quote_if_needed(cells[i]);
+    body_ += quote_if_needed(cells[i], i == 0, cells.size() == 1);
   }
   body_ += '\n';
 }
@@ -184,7 +195,7 @@ std::string CsvWriter::str() const {
     out += c + '\n';
   for (std::size_t i = 0; i < header_.size(); ++i) {
     if (i) out += ',';
-    out += quote_if_needed(header_[i]);
+    out += quote_if_needed(header_[i], i == 0, header_.size() == 1);
   }
   out += '\n';
   return out + body_;

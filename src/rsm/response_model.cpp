@@ -223,7 +223,8 @@ ResponseModel parse_model(std::string_view text, const std::string& source) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text.begin(), text.end(), check);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double (1e400): found by fuzz_model.
     throw InputError(source + ": not valid JSON: " + e.what());
   }
   if (!duplicate.empty()) {

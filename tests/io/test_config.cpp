@@ -162,4 +162,62 @@ TEST(ConfigSchema, CaptureCollectsConfigsParsedInScopeAndMerges) {
   EXPECT_EQ(capture.configs().size(), 1u);
 }
 
+// Found by tests/fuzz/fuzz_config: toml++ 3.3 reaches undefined behaviour on a non-ASCII
+// character where it looks for whitespace (upstream marzer/tomlplusplus#190, #295). Such text
+// is refused before the parser sees it, with line and column; non-ASCII text in comments and
+// strings still reads.
+TEST(Config, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeTheParser) {
+  const std::string in_header =
+      error_of([] { Config::parse("[drum\xd1\x93lifters]\n", "u.toml"); });
+  EXPECT_NE(in_header.find("u.toml:1:6: a non-ASCII character outside a string or comment"),
+            std::string::npos)
+      << in_header;
+  const std::string bare = error_of([] { Config::parse("\xcc\xaa", "u.toml"); });
+  EXPECT_NE(bare.find("u.toml:1:1: a non-ASCII"), std::string::npos) << bare;
+  const std::string after = error_of([] { Config::parse("x = 1 \xc2\xa1\n", "u.toml"); });
+  EXPECT_NE(after.find("u.toml:1:7"), std::string::npos) << after;
+  // A backslash before a non-ASCII character is no escape (the parser asks if it is a blank).
+  const std::string escape = error_of([] { Config::parse("\"\"\"\\\xef\xb9\xbf", "u.toml"); });
+  EXPECT_NE(escape.find("u.toml:1:5: a non-ASCII character after a backslash"), std::string::npos)
+      << escape;
+  const std::string escape1 = error_of([] { Config::parse("s = \"\\\xc2\xa7\"", "u.toml"); });
+  EXPECT_NE(escape1.find("u.toml:1:7: a non-ASCII character after a backslash"), std::string::npos)
+      << escape1;
+  // A bracket inside a bare value opens no array, nor its quote a string.
+  const std::string bracket = error_of([] { Config::parse("e=2[\"\xef\xb9\xbf", "u.toml"); });
+  EXPECT_NE(bracket.find("u.toml:1:6: a non-ASCII"), std::string::npos) << bracket;
+  // A quote inside a bare value opens no string (the parser reads on through it).
+  const std::string quote = error_of([] { Config::parse("c=1'\xc2\xa7", "u.toml"); });
+  EXPECT_NE(quote.find("u.toml:1:5: a non-ASCII"), std::string::npos) << quote;
+  const std::string continued =
+      error_of([] { Config::parse("s = \"\"\"\\\n\xc2\xa7\"\"\"\n", "u.toml"); });
+  EXPECT_NE(continued.find("u.toml:2:1: a non-ASCII character right after a line-ending "
+                           "backslash"),
+            std::string::npos)
+      << continued;
+  // Found by the fuzzer too: a quote after a bare key's character once looped for ever.
+  EXPECT_NE(error_of([] { Config::parse("\x19'", "u.toml"); }), "");
+  // Where TOML allows them, they read.
+  const auto cfg = Config::parse(
+      "# \xce\xa6 6 \xc3\x97 4 m\nname = \"\xce\xa6\" # \xc2\xa7\nlit = '\xc2\xa7'\n"
+      "ml = \"\"\"\n\xc2\xa7 \\\n  x\"\"\"\nml2 = '''\xc2\xa7\n\xc2\xa7'''\n\"k\xc2\xa7\" = 1\n",
+      "ok.toml");
+  EXPECT_EQ(cfg.root().get_string("name", ""), "\xce\xa6");
+  EXPECT_EQ(cfg.root().get_string("ml", ""), "\xc2\xa7 x");
+  EXPECT_EQ(cfg.root().get_string("ml2", ""), "\xc2\xa7\n\xc2\xa7");
+}
+
+// Found by tests/fuzz/fuzz_config: the message for a table or array given where a number
+// belongs printed it through toml++'s formatter, undefined behaviour for inf and nan inside.
+TEST(Config, AContainerWithInfOrNanGivenForANumberIsDescribedWithoutPrintingIt) {
+  const auto cfg = Config::parse("w = { y = [1, -inf, nan] }\nv = [inf]\nu = nan\n", "n.toml");
+  const auto root = cfg.root();
+  EXPECT_NE(error_of([&] { root.get_double("w", 1.0); }).find("got a table (a table of 1 key)"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { root.get_int("v", 1); }).find("got an array (an array of 1 element)"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { root.get_string("u", ""); }).find("got a number (nan)"),
+            std::string::npos);
+}
+
 }  // namespace

@@ -148,4 +148,11 @@ TEST(ModelFile, APredictionThatOverflowsIsRefused) {
   EXPECT_THROW(m.predict({{"number", 1e300}, {"size_mm", 60.0}}), sagmill::InputError);
 }
 
+// Found by tests/fuzz/fuzz_model: a number beyond a double is not a parse_error to the JSON
+// parser but an out_of_range, which escaped as an unknown exception.
+TEST(ModelFile, ANumberBeyondADoubleIsInvalidJson) {
+  const std::string e = error_for(replaced(eq13_text(), "\"low\": 50.0", "\"low\": 50.1e308"));
+  EXPECT_NE(e.find("not valid JSON"), std::string::npos) << e;
+}
+
 }  // namespace
