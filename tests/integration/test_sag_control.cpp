@@ -254,15 +254,18 @@ TEST(SagControl, ExitCodesFollowTheConvention) {
   EXPECT_NE(full.err.find("standard output"), std::string::npos) << full.err;
 }
 
-// Long runs show their progress on a terminal (here a pseudo-terminal made by script(1)).
+// Long runs show their progress on a terminal (here a pseudo-terminal made by script(1)): a
+// run long enough on any machine, stopped by SIGINT after 2.5 s.
 TEST(SagControl, ALongRunShowsItsProgressOnATerminal) {
   if (run_command("command -v script").exit_code != 0) GTEST_SKIP() << "no script(1)";
-  const auto r = run_command("script -qec '" +
-                             control("run " + data_path("scenarios/paper-start.toml") +
-                                     " --controller improved --duration 60") +
-                             "' /dev/null");
-  ASSERT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("sag_control: improved"), std::string::npos) << r.out.substr(0, 3000);
+  sagmill::test::TempDir dir;
+  const auto sh = dir / "long.sh";
+  sagmill::io::write_file_atomically(sh, control("run " + data_path("scenarios/paper-start.toml") +
+                                                 " --controller improved --duration 1000") +
+                                             " & pid=$!\nsleep 2.5\nkill -INT $pid\nwait $pid\n");
+  const auto r = run_command("script -qec 'sh " + sh.string() + "' /dev/null");
+  EXPECT_EQ(r.exit_code, 3) << r.out;
+  EXPECT_NE(r.out.find("sag_control: improved t = "), std::string::npos) << r.out.substr(0, 3000);
 }
 
 // SIGINT stops a run between samples: exit code 3, no output, not even the folder it made.

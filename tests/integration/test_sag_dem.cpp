@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sagmill/io/atomic_file.hpp"
+#include "sagmill/io/checkpoint_file.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -500,6 +501,22 @@ TEST(SagDem, ResumeRefusesChangedInputsAndNamesTheFile) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find(cfg.string()), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "cfg"));
+  // A checkpoint of app format 1 recorded no input hashes: it needs the flag.
+  sagmill::io::write_file_atomically(cfg, text);
+  const auto now = sagmill::io::CheckpointFile::read(ck);
+  sagmill::io::CheckpointFile old;
+  for (const auto& name : now.names()) {
+    if (name != "app.format" && name != "app.inputs") old.put(name, now.get(name));
+  }
+  old.put_u64("app.format", 1);
+  old.write(dir / "old.sgck");
+  r = run_command(
+      dem("resume " + (dir / "old.sgck").string() + " --quiet --out " + (dir / "old").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("app format 1"), std::string::npos) << r.err;
+  r = run_command(dem("resume " + (dir / "old.sgck").string() +
+                      " --quiet --allow-changed-inputs --out " + (dir / "old").string()));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 // Defect 5: an output folder of another run is refused (which files, how to overwrite or

@@ -33,6 +33,13 @@ class CheckpointFile {
   void put_f64(const std::string& name, double value);
 
   bool has(const std::string& name) const { return sections_.count(name) != 0; }
+  /// The section names, sorted (to copy or inspect a file).
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& [name, bytes] : sections_)
+      out.push_back(name);
+    return out;
+  }
   /// InputError naming the section when absent.
   const std::string& get(const std::string& name) const;
   template <typename T>
