@@ -5,6 +5,7 @@ option(SAGMILL_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/be
 option(SAGMILL_WITH_MPI "Distribute sweeps over MPI ranks (needs libopenmpi-dev)" OFF)
 option(SAGMILL_NATIVE "Tune for the build machine's CPU (-march=native); not portable" OFF)
 option(SAGMILL_WERROR "Treat compiler warnings as errors (CI sets this)" OFF)
+option(SAGMILL_FUZZ "libFuzzer targets of the input readers (tests/fuzz; needs clang++)" OFF)
 set(SAGMILL_SANITIZE "" CACHE STRING "Sanitizer build: empty, address, undefined or thread")
 set_property(CACHE SAGMILL_SANITIZE PROPERTY STRINGS "" address undefined thread)
 
@@ -26,5 +27,21 @@ if(SAGMILL_SANITIZE)
   endif()
   target_compile_options(sagmill_build_flags INTERFACE ${_san} -fno-omit-frame-pointer -g)
   target_link_options(sagmill_build_flags INTERFACE ${_san})
+endif()
+if(SAGMILL_FUZZ)
+  # Every sagmill target instrumented for libFuzzer's coverage, with ASan and UBSan; the fuzz
+  # executables link the fuzzer itself (tests/fuzz/CMakeLists.txt).
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SAGMILL_FUZZ=ON needs clang++ (libFuzzer): configure a build folder of "
+                        "its own with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  if(SAGMILL_SANITIZE)
+    message(FATAL_ERROR "SAGMILL_FUZZ=ON brings its own sanitizers (address, undefined): leave "
+                        "SAGMILL_SANITIZE empty")
+  endif()
+  set(_fuzz_san "-fsanitize=address,undefined;-fno-sanitize-recover=undefined")
+  target_compile_options(sagmill_build_flags INTERFACE -fsanitize=fuzzer-no-link ${_fuzz_san}
+                         -fno-omit-frame-pointer -g)
+  target_link_options(sagmill_build_flags INTERFACE ${_fuzz_san})
 endif()
 install(TARGETS sagmill_build_flags EXPORT sagmillTargets)

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy
   libopenmpi-dev openmpi-bin
+  clang libclang-rt-14-dev libomp-14-dev
 )
 optional=(doxygen)
 
