@@ -58,13 +58,20 @@ constexpr std::uint64_t kNoPatch = ~0ull;
 MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_rad,
                            double smooth_angle_rad)
     : mesh_(&mesh), smooth_angle_(std::max(smooth_angle_rad, 0.0)) {
-  const std::size_t nt = mesh.num_triangles();
-  const std::size_t ne = mesh.num_edges();
-  const std::size_t nv = mesh.num_vertices();
   const Vec3 diag = mesh.bounds().extent();
   tol_ = 1e-9 * std::max(norm(diag), 1e-3);
   const double cos_tol = std::cos(coplanar_tolerance_rad);
   cos_merge_ = std::cos(std::min(3.0 * smooth_angle_, 1.5));
+  build_triangle_planes();
+  find_patches(cos_tol);
+  classify_edges(cos_tol);
+  classify_vertices();
+  merge_smooth_groups();
+}
+
+void MeshFeatures::build_triangle_planes() {
+  const TriangleMesh& mesh = *mesh_;
+  const std::size_t nt = mesh.num_triangles();
   planes_.resize(nt);
   edges_.assign(nt, TriangleEdges{});
   for (std::size_t t = 0; t < nt; ++t) {
@@ -81,9 +88,13 @@ MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_r
       edges_[t].offset[k] = dot(p, edges_[t].inward[k]);
     }
   }
+}
 
-  // 1. Planar patches: flood fill through manifold edges from the lowest unassigned
-  //    triangle, comparing normals and plane offsets with the seed (no drift).
+// 1. Planar patches: flood fill through manifold edges from the lowest unassigned
+//    triangle, comparing normals and plane offsets with the seed (no drift).
+void MeshFeatures::find_patches(double cos_tol) {
+  const TriangleMesh& mesh = *mesh_;
+  const std::size_t nt = mesh.num_triangles();
   tri_patch_.assign(nt, kNoPatch);
   plane_normal_.assign(nt, Vec3{});
   plane_point_.assign(nt, Vec3{});
@@ -125,9 +136,13 @@ MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_r
   for (std::size_t t = 0; t < nt; ++t) {
     patch_deviation_ = std::max(patch_deviation_, norm(mesh.normal(t) - plane_normal_[t]));
   }
+}
 
-  // 2. Edges: inside a patch, or on the crease line between two patches (one id per
-  //    patch pair), or on a boundary / non-manifold edge.
+// 2. Edges: inside a patch, or on the crease line between two patches (one id per patch
+//    pair), or on a boundary / non-manifold edge.
+void MeshFeatures::classify_edges(double cos_tol) {
+  const TriangleMesh& mesh = *mesh_;
+  const std::size_t ne = mesh.num_edges();
   edge_feature_.assign(ne, 0);
   crease_patches_.assign(ne, {kNoPatch, kNoPatch});
   std::map<std::array<std::uint64_t, 2>, std::uint64_t> crease_of_pair;
@@ -156,8 +171,12 @@ MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_r
     }
     edge_feature_[e] = id;
   }
+}
 
-  // 3. Vertices: inside one patch, on one straight crease, or a corner.
+// 3. Vertices: inside one patch, on one straight crease, or a corner.
+void MeshFeatures::classify_vertices() {
+  const TriangleMesh& mesh = *mesh_;
+  const std::size_t nv = mesh.num_vertices();
   vertex_feature_.assign(nv, 0);
   corner_slot_.assign(nv, 0);
   corner_offset_.assign(1, 0);
@@ -193,9 +212,15 @@ MeshFeatures::MeshFeatures(const TriangleMesh& mesh, double coplanar_tolerance_r
       ++num_corners_;
     }
   }
+}
 
-  // 4. Smooth groups: union of patches across creases flatter than smooth_angle_ (union-find
-  //    on the patches' seed triangles, the lowest seed as the root).
+// 4. Smooth groups: union of patches across creases flatter than smooth_angle_ (union-find
+//    on the patches' seed triangles, the lowest seed as the root).
+void MeshFeatures::merge_smooth_groups() {
+  const TriangleMesh& mesh = *mesh_;
+  const std::size_t nt = mesh.num_triangles();
+  const std::size_t ne = mesh.num_edges();
+  const std::size_t nv = mesh.num_vertices();
   std::vector<std::uint32_t> parent(nt);
   for (std::size_t t = 0; t < nt; ++t)
     parent[t] = static_cast<std::uint32_t>(t);
@@ -369,73 +394,13 @@ void add_candidate(const MeshFeatures& features, std::uint32_t t, const Vec3& ce
   found.push_back(cand);
 }
 
-}  // namespace
-
-void sphere_mesh_contacts(const MeshFeatures& features, const std::uint32_t* candidates,
-                          std::size_t n_candidates, const Vec3& centre, double radius,
-                          std::vector<WallContact>& out) {
-  // Cheap rejection first, on the packed triangle planes (one cache line per triangle, no
-  // indirection): a triangle whose plane is r or more from the centre cannot touch the
-  // sphere. Most cached candidates end here; the rest of the function only runs for a
-  // sphere that has at least one survivor. The test is the one the contact rule always
-  // made (s = (c − a)·n_t with the same a and n_t), so the contacts are unchanged.
-  const MeshFeatures::TrianglePlane* planes = features.triangle_planes();
-  const MeshFeatures::TriangleEdges* edges = features.triangle_edges();
-  std::vector<Candidate>* found_ptr = nullptr;
-  const double tol = features.length_tolerance();
-  const double reach2 = (radius + tol) * (radius + tol);
-  // A flat-edge patch contact needs the foot within tol of the triangle measured across the
-  // patch's normal, which may differ from the triangle's by patch_deviation (δ): that
-  // contact has out ≤ tol + 2 (r + 2 tol) δ, so only a larger `out` may reject.
-  const double lateral_min = 2.0 * tol + 2.0 * (radius + 2.0 * tol) * features.patch_deviation();
-  for (std::size_t i = 0; i < n_candidates; ++i) {
-    const std::uint32_t t = candidates[i];
-    const MeshFeatures::TrianglePlane& pl = planes[t];
-    const double s_tri = dot(centre - pl.point, pl.normal);
-    if (s_tri >= radius || s_tri <= -radius) continue;
-    // Lateral test: the centre's foot on the plane lies `out` beyond an edge line of the
-    // triangle, so the sphere is at least √(s² + out²) from it. Beyond r + tol, and with
-    // out above lateral_min, no rule can accept the triangle (a face contact needs out = 0,
-    // a flat-edge or flat-vertex contact out ≤ lateral_min, an edge or vertex contact a
-    // distance below r), so it is skipped before the exact closest point. Rounding here is
-    // ~1e-16 m, far below tol (1e-9 × mesh size).
-    const MeshFeatures::TriangleEdges& ed = edges[t];
-    const double e0 = dot(centre, ed.inward[0]) - ed.offset[0];
-    const double e1 = dot(centre, ed.inward[1]) - ed.offset[1];
-    const double e2 = dot(centre, ed.inward[2]) - ed.offset[2];
-    const double out_by = std::max({0.0, -e0, -e1, -e2});
-    if (out_by > lateral_min && s_tri * s_tri + out_by * out_by > reach2) continue;
-    if (found_ptr == nullptr) {
-      thread_local std::vector<Candidate> found_tls;
-      found_ptr = &found_tls;
-      found_ptr->clear();
-    }
-    add_candidate(features, t, centre, radius, tol, std::min({e0, e1, e2}) > tol, *found_ptr);
-  }
-  if (found_ptr == nullptr || found_ptr->empty()) return;
-  std::vector<Candidate>& found = *found_ptr;
-  // The rules below see the candidates in triangle id order, whatever order the caller's
-  // list had (the drum wall's caches are nearest first): the same contacts in the same order.
-  if (found.size() > 1) {
-    std::sort(found.begin(), found.end(),
-              [](const Candidate& a, const Candidate& b) { return a.triangle < b.triangle; });
-  }
-
-  if (found.size() == 1) {
-    // Rules c and d with a single contact: nothing to drop (a crease's or corner's
-    // neighbours are patches and creases, none of them present) and nothing to merge; the
-    // contact takes its smooth group's id when it has one.
-    const Candidate& x = found.front();
-    const std::uint64_t g = features.group_of_feature(x.feature);
-    WallContact wc;
-    wc.overlap = radius - x.distance;
-    wc.feature = g != kNoPatch ? g : x.feature;
-    wc.point = x.point;
-    wc.normal = x.normal;
-    out.push_back(wc);
-    return;
-  }
-
+// Rules c and d for a sphere with more than one candidate contact (`found`, in triangle id
+// order): drops the crease and corner contacts that a neighbouring patch already makes,
+// merges what is left on one smooth group, and appends the result in feature order. Out of
+// line: most spheres that touch the mesh touch one feature.
+[[gnu::noinline]] void resolve_several(const MeshFeatures& features, std::vector<Candidate>& found,
+                                       const Vec3& centre, double radius,
+                                       std::vector<WallContact>& out) {
   // Rule c: a crease or corner contact is no local minimum when a neighbouring patch (or,
   // for a corner, crease) already touches the sphere.
   auto present = [&](std::uint64_t f) {
@@ -516,6 +481,76 @@ void sphere_mesh_contacts(const MeshFeatures& features, const std::uint32_t* can
   }
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
             [](const WallContact& a, const WallContact& b) { return a.feature < b.feature; });
+}
+
+}  // namespace
+
+void sphere_mesh_contacts(const MeshFeatures& features, const std::uint32_t* candidates,
+                          std::size_t n_candidates, const Vec3& centre, double radius,
+                          std::vector<WallContact>& out) {
+  // Cheap rejection first, on the packed triangle planes (one cache line per triangle, no
+  // indirection): a triangle whose plane is r or more from the centre cannot touch the
+  // sphere. Most cached candidates end here; the rest of the function only runs for a
+  // sphere that has at least one survivor. The test is the one the contact rule always
+  // made (s = (c − a)·n_t with the same a and n_t), so the contacts are unchanged.
+  const MeshFeatures::TrianglePlane* planes = features.triangle_planes();
+  const MeshFeatures::TriangleEdges* edges = features.triangle_edges();
+  std::vector<Candidate>* found_ptr = nullptr;
+  const double tol = features.length_tolerance();
+  const double reach2 = (radius + tol) * (radius + tol);
+  // A flat-edge patch contact needs the foot within tol of the triangle measured across the
+  // patch's normal, which may differ from the triangle's by patch_deviation (δ): that
+  // contact has out ≤ tol + 2 (r + 2 tol) δ, so only a larger `out` may reject.
+  const double lateral_min = 2.0 * tol + 2.0 * (radius + 2.0 * tol) * features.patch_deviation();
+  for (std::size_t i = 0; i < n_candidates; ++i) {
+    const std::uint32_t t = candidates[i];
+    const MeshFeatures::TrianglePlane& pl = planes[t];
+    const double s_tri = dot(centre - pl.point, pl.normal);
+    if (s_tri >= radius || s_tri <= -radius) continue;
+    // Lateral test: the centre's foot on the plane lies `out` beyond an edge line of the
+    // triangle, so the sphere is at least √(s² + out²) from it. Beyond r + tol, and with
+    // out above lateral_min, no rule can accept the triangle (a face contact needs out = 0,
+    // a flat-edge or flat-vertex contact out ≤ lateral_min, an edge or vertex contact a
+    // distance below r), so it is skipped before the exact closest point. Rounding here is
+    // ~1e-16 m, far below tol (1e-9 × mesh size).
+    const MeshFeatures::TriangleEdges& ed = edges[t];
+    const double e0 = dot(centre, ed.inward[0]) - ed.offset[0];
+    const double e1 = dot(centre, ed.inward[1]) - ed.offset[1];
+    const double e2 = dot(centre, ed.inward[2]) - ed.offset[2];
+    const double out_by = std::max({0.0, -e0, -e1, -e2});
+    if (out_by > lateral_min && s_tri * s_tri + out_by * out_by > reach2) continue;
+    if (found_ptr == nullptr) {
+      thread_local std::vector<Candidate> found_tls;
+      found_ptr = &found_tls;
+      found_ptr->clear();
+    }
+    add_candidate(features, t, centre, radius, tol, std::min({e0, e1, e2}) > tol, *found_ptr);
+  }
+  if (found_ptr == nullptr || found_ptr->empty()) return;
+  std::vector<Candidate>& found = *found_ptr;
+  // The rules below see the candidates in triangle id order, whatever order the caller's
+  // list had (the drum wall's caches are nearest first): the same contacts in the same order.
+  if (found.size() > 1) {
+    std::sort(found.begin(), found.end(),
+              [](const Candidate& a, const Candidate& b) { return a.triangle < b.triangle; });
+  }
+
+  if (found.size() == 1) {
+    // Rules c and d with a single contact: nothing to drop (a crease's or corner's
+    // neighbours are patches and creases, none of them present) and nothing to merge; the
+    // contact takes its smooth group's id when it has one.
+    const Candidate& x = found.front();
+    const std::uint64_t g = features.group_of_feature(x.feature);
+    WallContact wc;
+    wc.overlap = radius - x.distance;
+    wc.feature = g != kNoPatch ? g : x.feature;
+    wc.point = x.point;
+    wc.normal = x.normal;
+    out.push_back(wc);
+    return;
+  }
+
+  resolve_several(features, found, centre, radius, out);
 }
 
 }  // namespace sagmill::dem

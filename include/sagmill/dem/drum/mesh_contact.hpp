@@ -125,6 +125,13 @@ class MeshFeatures {
   const TriangleEdges* triangle_edges() const { return edges_.data(); }
 
  private:
+  // The constructor's steps, in order; each reads what the ones before it built.
+  void build_triangle_planes();
+  void find_patches(double cos_tol);
+  void classify_edges(double cos_tol);
+  void classify_vertices();
+  void merge_smooth_groups();
+
   const TriangleMesh* mesh_;
   std::vector<std::uint64_t> tri_patch_;
   std::vector<std::uint64_t> tri_group_;
