@@ -6,3 +6,6 @@ target_compile_definitions(bench_dem PRIVATE SAGMILL_BENCH_DATA_DIR="${PROJECT_S
                                              SAGMILL_BENCH_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 include(${CMAKE_CURRENT_SOURCE_DIR}/mesh.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/drum.cmake OPTIONAL)
+# The sagmill half of the LIGGGHTS side-by-side (scripts/bench/side_by_side.sh).
+add_executable(bench_side_by_side bench_side_by_side.cpp)
+target_link_libraries(bench_side_by_side PRIVATE sagmill::dem sagmill_build_flags)
