@@ -152,9 +152,9 @@ int run_state(const std::string& path, std::uint64_t steps) {
     }
   }
   std::printf(
-      "%llu steps in %.3f s on %d threads: %.3g particle-steps/s; power %.6f kW; "
-      "stale %zu; state hash %016llx\n",
-      static_cast<unsigned long long>(steps), s, omp_get_max_threads(),
+      "%llu steps of %zu particles in %.3f s on %d threads: %.3g particle-steps/s; power %.6f "
+      "kW; stale %zu; state hash %016llx\n",
+      static_cast<unsigned long long>(steps), p.size(), s, omp_get_max_threads(),
       static_cast<double>(steps * p.size()) / s, 1e-3 * m.drum_power_w(), m.stale_queries(),
       static_cast<unsigned long long>(h));
   return 0;
