@@ -5,11 +5,13 @@ option(SAGMILL_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/be
 option(SAGMILL_WITH_MPI "Distribute sweeps over MPI ranks (needs libopenmpi-dev)" OFF)
 option(SAGMILL_NATIVE "Tune for the build machine's CPU (-march=native); not portable" OFF)
 option(SAGMILL_WERROR "Treat compiler warnings as errors (CI sets this)" OFF)
-set(SAGMILL_SANITIZE "" CACHE STRING "Sanitizer build: empty, address, undefined or thread")
-set_property(CACHE SAGMILL_SANITIZE PROPERTY STRINGS "" address undefined thread)
+set(SAGMILL_SANITIZE "" CACHE STRING
+    "Sanitizer build: empty, address, undefined, address,undefined or thread")
+set_property(CACHE SAGMILL_SANITIZE PROPERTY STRINGS "" address undefined "address,undefined" thread)
 
-if(SAGMILL_SANITIZE AND NOT SAGMILL_SANITIZE MATCHES "^(address|undefined|thread)$")
-  message(FATAL_ERROR "SAGMILL_SANITIZE='${SAGMILL_SANITIZE}': allowed are address, undefined, thread")
+if(SAGMILL_SANITIZE AND NOT SAGMILL_SANITIZE MATCHES "^(address|undefined|address,undefined|thread)$")
+  message(FATAL_ERROR "SAGMILL_SANITIZE='${SAGMILL_SANITIZE}': allowed are address, undefined, "
+                      "address,undefined, thread")
 endif()
 
 # Flags applied to every sagmill target (not to consumers).
@@ -21,7 +23,8 @@ if(SAGMILL_NATIVE)
 endif()
 if(SAGMILL_SANITIZE)
   set(_san "-fsanitize=${SAGMILL_SANITIZE}")
-  if(SAGMILL_SANITIZE STREQUAL "undefined")
+  if(SAGMILL_SANITIZE MATCHES "undefined")
+    # Every finding fails the test that made it, instead of a line in a log.
     set(_san "${_san};-fno-sanitize-recover=undefined")
   endif()
   target_compile_options(sagmill_build_flags INTERFACE ${_san} -fno-omit-frame-pointer -g)
