@@ -31,5 +31,9 @@ OMP_NUM_THREADS=1 valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$bin
 grep 'state hash' "$out/log"
 total=$(grep -o 'Collected : [0-9]*' "$out/log" | awk '{print $3}')
 particles=$(sed -n 's/.* steps of \([0-9]*\) particles.*/\1/p' "$out/log")
-echo "total $total instructions; $(( total / (steps * particles) )) per particle-step ($particles particles x $steps steps, restore included)"
+if [[ -n "$particles" ]]; then
+  echo "total $total instructions; $(( total / (steps * particles) )) per particle-step ($particles particles x $steps steps, restore included)"
+else  # a bench_drum older than its particle count
+  echo "total $total instructions ($steps steps, restore included)"
+fi
 callgrind_annotate "$out/cg" 2>/dev/null | sed -n '/^Ir/,$p' | sed -n '1,14p'
