@@ -1,8 +1,10 @@
-// The pair pass evaluates its contacts two at a time (src/dem/engine/pair_kernel.hpp), by a copy
-// of the contact law that must stay bit-identical to the scalar one (evaluate_contact),
-// which the walls still use. Random contacts of every kind, two per call: sticking and
-// sliding, fresh (empty) and loaded springs, a spring along the normal, frictionless pairs
-// next to frictional ones, rolling at rest, EPSD at and below its cap.
+// The pair pass evaluates its contacts two at a time (src/dem/engine/pair_kernel.hpp): the one
+// contact law (contact_law.hpp) instantiated for the 2-lane type must give, in each lane, the
+// bits of its double instantiation (evaluate_contact, as the walls call it). Random contacts
+// of every kind, two per call: sticking and sliding, fresh (empty) and loaded springs, a
+// spring along the normal, frictionless pairs next to frictional ones and in both lanes,
+// rolling at rest, EPSD at and below its cap, and the pad of an odd list (lane 1 a copy of
+// lane 0).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -15,9 +17,9 @@ namespace sagmill::dem {
 namespace {
 
 using namespace test;
-using detail::PairCoefficientLanes;
 using detail::PairKinematicsLanes;
-using detail::V3;
+using detail::TwoPairs;
+using detail::v2d;
 
 struct Dyn {
   double vx, vy, vz, m, wx, wy, wz, inertia;
@@ -55,12 +57,13 @@ class PairKernel : public ::testing::Test {
     materials_ = t;
   }
 
-  Contact random_contact(std::mt19937_64& rng) {
+  Contact random_contact(std::mt19937_64& rng, bool frictionless) {
     std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
     Contact c;
     const int kinds[3] = {kOre, kSteel, kLiner};
     c.mat_i = kinds[rng() % 3];
     c.mat_j = kinds[rng() % 3];
+    if (frictionless) c.mat_i = c.mat_j = kOre;
     Vec3 n{u(rng), u(rng), u(rng)};
     n = n * (1.0 / norm(n));
     const double ri = 0.02 + 0.06 * pos(rng), rj = 0.02 + 0.06 * pos(rng);
@@ -105,8 +108,12 @@ class PairKernel : public ::testing::Test {
     std::mt19937_64 rng(20261212);
     const double dt = 2.5e-5;
     for (int trial = 0; trial < trials; ++trial) {
-      Contact c[2] = {random_contact(rng), random_contact(rng)};
-      // Scalar law, one contact at a time.
+      // Now and then no lane has friction (the law skips its tangential part), or lane 1
+      // is the pad of an odd list.
+      const bool frictionless = trial % 11 == 0;
+      Contact c[2] = {random_contact(rng, frictionless), random_contact(rng, frictionless)};
+      if (trial % 7 == 0) c[1] = c[0];
+      // The double instantiation, one contact at a time.
       ContactForces want[2];
       double want_shear[2][3], want_roll[2][3];
       for (int l = 0; l < 2; ++l) {
@@ -115,33 +122,39 @@ class PairKernel : public ::testing::Test {
         want[l] = evaluate_contact<kRolling>(model.pair(c[l].mat_i, c[l].mat_j), c[l].k, dt,
                                              want_shear[l], want_roll[l]);
       }
-      // Both in one call.
-      const PairCoefficientLanes coef{model.pair(c[0].mat_i, c[0].mat_j),
-                                      model.pair(c[1].mat_i, c[1].mat_j)};
-      using detail::lanes;
-      PairKinematicsLanes<Dyn> kin{c[0].i, c[1].i, c[0].j, c[1].j, {}, {}, {}, {}, {}, {}, {}};
-      kin.n = V3{lanes(c[0].k.n.x, c[1].k.n.x), lanes(c[0].k.n.y, c[1].k.n.y),
-                 lanes(c[0].k.n.z, c[1].k.n.z)};
-      kin.overlap = lanes(c[0].k.overlap, c[1].k.overlap);
-      kin.ci = lanes(c[0].ci, c[1].ci);
-      kin.cj = lanes(c[0].cj, c[1].cj);
-      kin.r_eff = lanes(c[0].k.r_eff, c[1].k.r_eff);
-      kin.m_eff = lanes(c[0].k.m_eff, c[1].k.m_eff);
-      kin.i_roll = lanes(c[0].k.i_roll, c[1].k.i_roll);
-      V3 shear{}, roll = detail::lanes(c[0].roll, c[1].roll);
-      const auto got = detail::evaluate_contact_lanes<kRolling>(coef, kin, dt, c[0].shear,
-                                                                c[1].shear, shear, roll);
+      // The 2-lane instantiation, both in one call.
+      const CoefficientAccess<TwoPairs> coef{
+          {model.pair(c[0].mat_i, c[0].mat_j), model.pair(c[1].mat_i, c[1].mat_j)}};
+      const PairKinematicsLanes<Dyn> kin{
+          c[0].i,
+          c[1].i,
+          c[0].j,
+          c[1].j,
+          {detail::lanes(c[0].k.n.x, c[1].k.n.x), detail::lanes(c[0].k.n.y, c[1].k.n.y),
+           detail::lanes(c[0].k.n.z, c[1].k.n.z)},
+          detail::lanes(c[0].k.overlap, c[1].k.overlap),
+          detail::lanes(c[0].ci, c[1].ci),
+          detail::lanes(c[0].cj, c[1].cj),
+          detail::lanes(c[0].k.r_eff, c[1].k.r_eff),
+          detail::lanes(c[0].k.m_eff, c[1].k.m_eff),
+          detail::lanes(c[0].k.i_roll, c[1].k.i_roll),
+          c[0].shear,
+          c[1].shear,
+          c[0].roll,
+          c[1].roll};
+      const ContactForcesOf<v2d> got = contact_law<kRolling>(coef, kin, dt);
       for (int l = 0; l < 2; ++l) {
         expect_same(detail::lane(got.force, l), want[l].force, "force", trial);
         expect_same(detail::lane(got.tangential, l), want[l].tangential, "tangential", trial);
+        EXPECT_TRUE(same_bits(got.vn[l], want[l].vn)) << "normal speed differs in trial " << trial;
         if constexpr (kRolling != RollingKind::none) {
           expect_same(detail::lane(got.rolling, l), want[l].rolling, "rolling torque", trial);
         }
-        expect_same(detail::lane(shear, l),
+        expect_same(detail::lane(got.shear, l),
                     Vec3{want_shear[l][0], want_shear[l][1], want_shear[l][2]}, "shear spring",
                     trial);
         if constexpr (kRolling == RollingKind::epsd) {
-          expect_same(detail::lane(roll, l),
+          expect_same(detail::lane(got.roll, l),
                       Vec3{want_roll[l][0], want_roll[l][1], want_roll[l][2]}, "rolling spring",
                       trial);
         }

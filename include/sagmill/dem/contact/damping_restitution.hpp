@@ -4,6 +4,8 @@
 // coefficient of restitution e exactly, for any impact speed, in a Hertz contact.
 #include <cmath>
 
+#include "sagmill/dem/contact/lane_ops.hpp"
+
 namespace sagmill::dem {
 
 struct RestitutionDamping {
@@ -16,8 +18,9 @@ struct RestitutionDamping {
     return l / std::sqrt(l * l + M_PI * M_PI);
   }
   /// γ = -2 √(5/6) β √(S m*) >= 0 for a contact of tangent stiffness S (S_n or S_t).
-  static double coefficient(double beta, double stiffness, double m_eff) {
-    return -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(stiffness * m_eff);
+  template <class T>
+  static T coefficient(T beta, T stiffness, T m_eff) {
+    return -2.0 * std::sqrt(5.0 / 6.0) * beta * Lanes<T>::sqrt(stiffness * m_eff);
   }
 };
 

@@ -1,8 +1,6 @@
 #pragma once
 // Rolling sub-model: constant directional torque (CDT, LIGGGHTS rolling_model_cdt).
-#include <cmath>
-
-#include "sagmill/dem/vec3.hpp"
+#include "sagmill/dem/contact/lane_ops.hpp"
 
 namespace sagmill::dem {
 
@@ -12,10 +10,13 @@ struct ConstantTorqueRolling {
   /// Torque on the first body, -μ_r R* F_n ω̂ where ω is the relative angular velocity
   /// with its twisting (normal) part removed. Zero at zero rolling speed; it chatters
   /// about zero once rolling stops, which EPSD does not.
-  static Vec3 torque(const Vec3& omega_rolling, double mu_r, double r_eff, double fn_elastic) {
-    const double w2 = norm2(omega_rolling);
-    if (w2 == 0.0) return {};
-    return omega_rolling * (-mu_r * r_eff * fn_elastic / std::sqrt(w2));
+  template <class T>
+  static LaneVec<T> torque(const LaneVec<T>& omega_rolling, T mu_r, T r_eff, T fn_elastic) {
+    using L = Lanes<T>;
+    const T w2 = norm2(omega_rolling);
+    const LaneVec<T> t = omega_rolling * (-mu_r * r_eff * fn_elastic / L::sqrt(w2));
+    const auto at_rest = w2 == T{};
+    return L::any(at_rest) ? L::select(at_rest, LaneVec<T>{}, t) : t;
   }
 };
 

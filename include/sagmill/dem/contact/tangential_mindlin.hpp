@@ -1,9 +1,7 @@
 #pragma once
 // Tangential sub-model: Mindlin's no-slip spring with history and a Coulomb limit, as in
 // LIGGGHTS' tangential_model_history and LAMMPS' tangential mindlin.
-#include <cmath>
-
-#include "sagmill/dem/vec3.hpp"
+#include "sagmill/dem/contact/lane_ops.hpp"
 
 namespace sagmill::dem {
 
@@ -15,16 +13,27 @@ struct MindlinTangential {
     return 1.0 / ((2.0 - nu1) / g1 + (2.0 - nu2) / g2);
   }
   /// S_t = 8 G* √(R* δ).
-  static double stiffness(double g_star, double root) { return 8.0 * g_star * root; }
+  template <class T>
+  static T stiffness(T g_star, T root) {
+    return 8.0 * g_star * root;
+  }
 
   /// Turns the stored spring into the current tangent plane (normal n) keeping its
-  /// length, so that a rigid rotation of the contact does not load or unload it.
-  static void rotate_into_plane(Vec3& spring, const Vec3& n) {
-    const double len2 = norm2(spring);
-    if (len2 == 0.0) return;
-    spring -= dot(spring, n) * n;
-    const double proj2 = norm2(spring);
-    if (proj2 > 0.0) spring *= std::sqrt(len2 / proj2);
+  /// length, so that a rigid rotation of the contact does not load or unload it. A new
+  /// contact's empty spring stays as it is; one along n is only projected.
+  template <class V>
+  static void rotate_into_plane(V& spring, const V& n) {
+    using T = LaneOf<V>;
+    using L = Lanes<T>;
+    const T len2 = norm2(spring);
+    const V in_plane = spring - n * dot(spring, n);
+    const T proj2 = norm2(in_plane);
+    const V rotated = in_plane * L::sqrt(len2 / proj2);
+    if (L::all(len2 != T{}) && L::all(proj2 > T{})) {  // (one mask each: their & is slow)
+      spring = rotated;
+    } else {
+      spring = L::select(len2 == T{}, spring, L::select(proj2 > T{}, rotated, in_plane));
+    }
   }
 
   /// Advances the spring by v_t dt and returns the tangential force on the first body,
@@ -32,17 +41,21 @@ struct MindlinTangential {
   /// back to the length that, with the dashpot, gives exactly the capped force (LAMMPS'
   /// convention). Capping the total, not the spring alone as LIGGGHTS does, keeps a fast
   /// slider from feeling a dashpot force far above Coulomb while its spring builds up.
-  static Vec3 force(Vec3& spring, const Vec3& v_t, double dt, double k_t, double gamma_t, double mu,
-                    double fn_abs) {
-    spring += v_t * dt;
-    const Vec3 damping = v_t * gamma_t;
+  template <class T>
+  static LaneVec<T> force(LaneVec<T>& spring, const LaneVec<T>& v_t, T dt, T k_t, T gamma_t, T mu,
+                          T fn_abs) {
+    using L = Lanes<T>;
+    spring = spring + v_t * dt;
+    const LaneVec<T> damping = v_t * gamma_t;
     // -(S ξ + γ v_t) written as (-S) ξ - γ v_t: the same value, without three negations.
-    Vec3 ft = spring * (-k_t) - damping;
-    const double limit = mu * fn_abs;
-    const double ft2 = norm2(ft);
-    if (ft2 > limit * limit) {
-      ft *= limit / std::sqrt(ft2);
-      spring = -(ft + damping) * (1.0 / k_t);
+    LaneVec<T> ft = spring * (-k_t) - damping;
+    const T limit = mu * fn_abs;
+    const T ft2 = norm2(ft);
+    const auto capped = ft2 > limit * limit;
+    if (L::any(capped)) {
+      const LaneVec<T> at_cap = ft * (limit / L::sqrt(ft2));
+      ft = L::select(capped, at_cap, ft);
+      spring = L::select(capped, -(at_cap + damping) * (1.0 / k_t), spring);
     }
     return ft;
   }
