@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "sagmill/dem/contact/contact_model.hpp"
+#include "sagmill/dem/engine/impact_event.hpp"
 #include "sagmill/dem/engine/neighbor_list.hpp"
-#include "sagmill/dem/engine/simulation.hpp"
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif

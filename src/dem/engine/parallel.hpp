@@ -11,12 +11,12 @@
 #include <memory>
 #include <vector>
 
-#include "sagmill/dem/engine/simulation.hpp"
+#include "sagmill/dem/engine/parallel_threshold.hpp"
 
 namespace sagmill::dem::detail {
 
 constexpr std::size_t kChunk = 256;
-// Below this many particles a loop runs on one thread (see simulation.hpp).
+// Below this many particles a loop runs on one thread (see parallel_threshold.hpp).
 constexpr long kParallelMin = static_cast<long>(kSerialBelow);
 
 inline std::size_t chunk_count(std::size_t n) {

@@ -5,7 +5,6 @@
 // alongside so that the force loop does no lookups; at a rebuild the history moves to
 // the new list by merging the sorted partner ids. A transposed index lets every
 // particle gather, in a fixed order, the reactions of the pairs stored at its partners.
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -13,32 +12,9 @@
 
 #include "sagmill/dem/engine/huge_page_allocator.hpp"
 #include "sagmill/dem/engine/particles.hpp"
+#include "sagmill/dem/engine/periodic_z.hpp"
 
 namespace sagmill::dem {
-
-/// An optional periodic boundary along z: the slab [lo, hi) repeats with period hi − lo
-/// (an axially periodic slice of a drum). x and y stay open.
-struct PeriodicZ {
-  bool enabled = false;
-  double lo = 0.0;
-  double hi = 0.0;
-
-  double period() const { return hi - lo; }
-  /// Minimum image of a z separation (|d| < 1.5 periods): d ∓ period beyond half a period.
-  double image(double d) const {
-    const double l = hi - lo;
-    return d > 0.5 * l ? d - l : (d < -0.5 * l ? d + l : d);
-  }
-  /// z moved into [lo, hi) by a whole number of periods (z itself when already inside).
-  double wrap(double z) const {
-    if (z >= lo && z < hi) return z;
-    const double l = hi - lo;
-    double w = z - l * std::floor((z - lo) / l);
-    if (w >= hi) w -= l;  // rounding of the product
-    if (w < lo) w = lo;
-    return w;
-  }
-};
 
 /// History of one pair (or wall) contact: Mindlin shear spring and EPSD rolling spring.
 struct ContactHistory {

@@ -11,7 +11,9 @@
 
 #include "sagmill/dem/contact/contact_model.hpp"
 #include "sagmill/dem/contact/material.hpp"
+#include "sagmill/dem/engine/impact_event.hpp"
 #include "sagmill/dem/engine/neighbor_list.hpp"
+#include "sagmill/dem/engine/parallel_threshold.hpp"
 #include "sagmill/dem/engine/particles.hpp"
 #include "sagmill/dem/engine/wall.hpp"
 #include "sagmill/dem/vec3.hpp"
@@ -25,10 +27,6 @@ namespace sagmill::dem {
 namespace detail {
 struct ThreadSplit;
 }
-
-/// Loops over fewer particles than this run on one thread: waking an OpenMP team costs
-/// more than the work (and far more on a loaded machine). Results do not depend on it.
-inline constexpr std::size_t kSerialBelow = 2048;
 
 struct SimulationSettings {
   Vec3 gravity{0.0, -9.81, 0.0};  ///< m/s²; the toolkit's convention is gravity along -y
@@ -77,16 +75,6 @@ struct WallLoad {
   Vec3 torque;         ///< torque of that force about the origin, plus rolling reactions (N m)
   double power = 0.0;  ///< Σ F_wall→particle · v_wall: power the wall puts into the charge (W)
   std::size_t contacts = 0;
-};
-
-/// A contact onset (impact), recorded when Simulation::set_record_impacts is on.
-struct ImpactEvent {
-  std::int32_t material_a = 0;  ///< material of the particle (the lower-index one for a pair)
-  std::int32_t material_b = 0;  ///< partner's material, or the wall's
-  std::int32_t wall = -1;       ///< wall index for a particle–wall impact, -1 for a pair
-  /// Normal relative kinetic energy at onset, ½ m* v_n² (J), v_n = (v_i − v_j)·n at the
-  /// first force pass that sees the overlap.
-  double normal_energy = 0.0;
 };
 
 class Simulation {
