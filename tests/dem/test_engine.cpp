@@ -149,10 +149,10 @@ TEST(NeighborList, MatchesBruteForce) {
     std::set<std::pair<std::uint64_t, std::uint64_t>> listed, expected;
     for (std::size_t i = 0; i < p.size(); ++i) {
       std::uint64_t last = 0;
-      for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-        const auto j = nl.neighbors[s];
+      for (auto s = nl.offsets()[i]; s < nl.offsets()[i + 1]; ++s) {
+        const auto j = nl.neighbors()[s];
         EXPECT_GT(p.id[j], p.id[i]);
-        if (s > nl.offsets[i]) {
+        if (s > nl.offsets()[i]) {
           EXPECT_GT(p.id[j], last);  // sorted by partner id
         }
         last = p.id[j];
@@ -169,19 +169,19 @@ TEST(NeighborList, MatchesBruteForce) {
     EXPECT_GT(expected.size(), 1000u);
     // The transposed index of the pairs across reaction blocks: each such slot has its own
     // record, inside its partner's range, and a partner's records follow slot order.
-    ASSERT_EQ(nl.partner_offsets.size(), p.size() + 1);
-    const std::size_t cross = nl.partner_offsets.back();
-    ASSERT_EQ(nl.reaction.size(), cross);
+    ASSERT_EQ(nl.partner_offsets().size(), p.size() + 1);
+    const std::size_t cross = nl.partner_offsets().back();
+    ASSERT_EQ(nl.reaction().size(), cross);
     std::vector<std::int64_t> slot_of(cross, -1);
     std::size_t across = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-        const auto j = nl.neighbors[s];
+      for (auto s = nl.offsets()[i]; s < nl.offsets()[i + 1]; ++s) {
+        const auto j = nl.neighbors()[s];
         if (NeighborList::same_block(i, j)) continue;
         ++across;
-        const auto k = nl.reaction_index[s];
-        ASSERT_GE(k, nl.partner_offsets[j]);
-        ASSERT_LT(k, nl.partner_offsets[j + 1]);
+        const auto k = nl.reaction_index()[s];
+        ASSERT_GE(k, nl.partner_offsets()[j]);
+        ASSERT_LT(k, nl.partner_offsets()[j + 1]);
         ASSERT_EQ(slot_of[k], -1) << "two slots share record " << k;
         slot_of[k] = s;
       }
@@ -189,7 +189,7 @@ TEST(NeighborList, MatchesBruteForce) {
     EXPECT_EQ(across, cross);
     EXPECT_GT(cross, 10u);  // (three blocks of 1024: the test must see some)
     for (std::size_t j = 0; j < p.size(); ++j) {
-      for (auto k = nl.partner_offsets[j] + 1; k < nl.partner_offsets[j + 1]; ++k)
+      for (auto k = nl.partner_offsets()[j] + 1; k < nl.partner_offsets()[j + 1]; ++k)
         EXPECT_LT(slot_of[k - 1], slot_of[k]);
     }
   }
@@ -204,14 +204,14 @@ TEST(NeighborList, HistoryFollowsStableIdsAcrossReorder) {
     p.push_back({u(rng), u(rng), u(rng)}, {}, {}, 0.02, 1.0, 1.0, 0, i);
   }
   NeighborList nl;
-  nl.rolling_history = true;
+  nl.set_rolling_history(true);
   std::vector<std::uint32_t> order;
   nl.build(p, 0.01, false, order);
   auto tag = [](std::uint64_t a, std::uint64_t b) { return static_cast<double>(a * 10007 + b); };
   for (std::size_t i = 0; i < p.size(); ++i) {
-    for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-      nl.shear[s].v[0] = tag(p.id[i], p.id[nl.neighbors[s]]);
-      nl.roll[s].v[2] = -1.0;
+    for (auto s = nl.offsets()[i]; s < nl.offsets()[i + 1]; ++s) {
+      nl.shear_data()[s].v[0] = tag(p.id[i], p.id[nl.neighbors()[s]]);
+      nl.roll_data()[s].v[2] = -1.0;
     }
   }
   const std::size_t pairs = nl.pair_count();
@@ -222,9 +222,9 @@ TEST(NeighborList, HistoryFollowsStableIdsAcrossReorder) {
     moved |= order[k] != k;
   EXPECT_TRUE(moved);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-      EXPECT_EQ(nl.shear[s].v[0], tag(p.id[i], p.id[nl.neighbors[s]]));
-      EXPECT_EQ(nl.roll[s].v[2], -1.0);
+    for (auto s = nl.offsets()[i]; s < nl.offsets()[i + 1]; ++s) {
+      EXPECT_EQ(nl.shear()[s].v[0], tag(p.id[i], p.id[nl.neighbors()[s]]));
+      EXPECT_EQ(nl.roll()[s].v[2], -1.0);
     }
   }
 }
@@ -436,7 +436,7 @@ TEST(Determinism, ReactionBlocksGiveTheSameBitsForAnyThreadCount) {
   const auto one = run(1);
   const auto& nl = one->neighbor_list();
   ASSERT_GT(one->particles().size(), 4 * NeighborList::kReactionBlock);
-  const std::size_t across = nl.partner_offsets.back();
+  const std::size_t across = nl.partner_offsets().back();
   EXPECT_GT(across, nl.pair_count() / 20);  // pairs across blocks ...
   EXPECT_LT(across, nl.pair_count() / 2);   // ... and within them
   EXPECT_GT(one->contact_count(), 2000u);

@@ -49,7 +49,7 @@ TEST(PeriodicZ, NeighborListMatchesBruteForceWithTheMinimumImage) {
                   0.01 + 0.02 * u(rng), 1.0, 1.0, 0, i);
     }
     NeighborList nl;
-    nl.periodic_z = {true, lo, lo + period};
+    nl.set_periodic_z({true, lo, lo + period});
     std::vector<std::uint32_t> order;
     const double skin = 0.005;
     nl.build(p, skin, true, order);
@@ -58,8 +58,8 @@ TEST(PeriodicZ, NeighborListMatchesBruteForceWithTheMinimumImage) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       EXPECT_GE(p.z[i], lo);
       EXPECT_LT(p.z[i], lo + period);
-      for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-        const auto j = nl.neighbors[s];
+      for (auto s = nl.offsets()[i]; s < nl.offsets()[i + 1]; ++s) {
+        const auto j = nl.neighbors()[s];
         EXPECT_GT(p.id[j], p.id[i]);
         EXPECT_TRUE(listed.insert({p.id[i], p.id[j]}).second) << "listed twice";
         across += std::abs(p.z[i] - p.z[j]) > 0.5 * period;
@@ -229,8 +229,8 @@ TEST(PeriodicZ, GasConservesMomentumAndWrapsParticles) {
     max_contacts = std::max(max_contacts, sim->pair_contact_count());
     const NeighborList& nl = sim->neighbor_list();
     for (std::size_t i = 0; i < p.size(); ++i) {
-      for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-        straddling += nl.touching[s] && std::abs(p.z[i] - p.z[nl.neighbors[s]]) > 0.5 * period;
+      for (auto s = nl.offsets()[i]; s < nl.offsets()[i + 1]; ++s) {
+        straddling += nl.touching()[s] && std::abs(p.z[i] - p.z[nl.neighbors()[s]]) > 0.5 * period;
       }
     }
   }

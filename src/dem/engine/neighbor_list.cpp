@@ -44,14 +44,14 @@ void bucket_sort(const Keys& keys, std::size_t buckets, std::vector<std::uint32_
 }  // namespace
 
 void NeighborList::clear() {
-  offsets.assign(1, 0);
-  neighbors.clear();
-  shear.clear();
-  roll.clear();
-  touching.clear();
-  reaction.clear();
-  reaction_index.clear();
-  partner_offsets.assign(1, 0);
+  offsets_.assign(1, 0);
+  neighbors_.clear();
+  shear_.clear();
+  roll_.clear();
+  touching_.clear();
+  reaction_.clear();
+  reaction_index_.clear();
+  partner_offsets_.assign(1, 0);
   x0_.clear();
   y0_.clear();
   z0_.clear();
@@ -77,12 +77,36 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
   if (n > std::numeric_limits<std::uint32_t>::max() - 1) {
     throw InputError("neighbour list: at most 4e9 particles");
   }
-  // Keep the old list for the history transfer.
-  offsets.swap(old_offsets_);
-  neighbors.swap(old_neighbors_);
-  shear.swap(old_shear_);
-  roll.swap(old_roll_);
-  touching.swap(old_touching_);
+  keep_old_list(n);
+  if (n == 0) {
+    clear();
+    return;
+  }
+  wrap_periodic(p);
+  const Grid grid = make_grid(p, skin);
+  bin(p, grid);
+  if (reorder) {
+    old_ids_ = p.id;
+    reorder_morton(p, grid, order);
+  }
+  pack_cells(p);
+  find_pairs(p, grid, skin);
+  group_by_owner(n);
+  merge_history(n, order, reorder ? old_ids_ : p.id);
+  build_reaction_index();
+  if (!keep_build_buffers_) release_build_buffers();
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+}
+
+// The current list becomes the old one, for the history transfer.
+void NeighborList::keep_old_list(std::size_t n) {
+  offsets_.swap(old_offsets_);
+  neighbors_.swap(old_neighbors_);
+  shear_.swap(old_shear_);
+  roll_.swap(old_roll_);
+  touching_.swap(old_touching_);
   if (old_offsets_.empty() || old_offsets_.size() > n + 1) {  // first build (or shrunk)
     old_offsets_.assign(n + 1, 0);
     old_neighbors_.clear();
@@ -90,24 +114,26 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     // Particles appended since the last build have no old partners.
     old_offsets_.resize(n + 1, old_offsets_.back());
   }
-  if (n == 0) {
-    clear();
-    return;
-  }
-  const PeriodicZ pz = periodic_z;
-  if (pz.enabled) {
-    // Wrap before binning; between builds positions move continuously (the skin test
-    // compares with the wrapped reference positions saved below).
-    const auto nn = static_cast<long>(n);
-#pragma omp parallel for schedule(static) if (nn >= detail::kParallelMin)
-    for (long k = 0; k < nn; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      p.z[i] = pz.wrap(p.z[i]);
-    }
-  }
+}
 
-  // Grid over the bounding box. Min/max reductions are exact, so the grid is the same
-  // for any thread count.
+// Periodic z: every z into [lo, hi) before binning; between builds positions move
+// continuously (the skin test compares with the wrapped reference positions).
+void NeighborList::wrap_periodic(ParticleData& p) const {
+  const PeriodicZ pz = periodic_z_;
+  if (!pz.enabled) return;
+  const auto nn = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static) if (nn >= detail::kParallelMin)
+  for (long k = 0; k < nn; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    p.z[i] = pz.wrap(p.z[i]);
+  }
+}
+
+// Grid over the bounding box. Min/max reductions are exact, so the grid is the same for
+// any thread count.
+NeighborList::Grid NeighborList::make_grid(const ParticleData& p, double skin) const {
+  const std::size_t n = p.size();
+  const PeriodicZ pz = periodic_z_;
   double lo[3] = {p.x[0], p.y[0], p.z[0]}, hi[3] = {p.x[0], p.y[0], p.z[0]};
   double rmax = 0.0;
   {
@@ -143,7 +169,8 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     lo[2] = pz.lo;
     hi[2] = pz.hi;
   }
-  long dims[3];
+  Grid g{};
+  long* dims = g.dims;
   const double max_cells = std::max(64.0, 4.0 * static_cast<double>(n));
   for (;;) {
     double total = 1.0;
@@ -159,88 +186,97 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     // A sparse cloud (a few particles far away): coarser cells keep the grid O(N).
     cell *= std::max(1.01, std::cbrt(total / max_cells));
   }
-  const std::size_t ncells = static_cast<std::size_t>(dims[0] * dims[1] * dims[2]);
-  const double inv_cell[3] = {1.0 / cell, 1.0 / cell,
-                              pz.enabled ? static_cast<double>(dims[2]) / period : 1.0 / cell};
-  auto cell_coord = [&](double v, int a) {
-    const long c = static_cast<long>((v - lo[a]) * inv_cell[a]);
-    return std::min(std::max(c, 0L), dims[a] - 1);
-  };
+  g.cells = static_cast<std::size_t>(dims[0] * dims[1] * dims[2]);
+  for (int a = 0; a < 3; ++a)
+    g.lo[a] = lo[a];
+  g.inv_cell[0] = 1.0 / cell;
+  g.inv_cell[1] = 1.0 / cell;
+  g.inv_cell[2] = pz.enabled ? static_cast<double>(dims[2]) / period : 1.0 / cell;
+  return g;
+}
 
+// Each particle's cell, and the particles sorted by cell (stable: index order within a
+// cell).
+void NeighborList::bin(const ParticleData& p, const Grid& grid) {
+  const std::size_t n = p.size();
   cell_of_.resize(n);
-  {
-    const auto nn = static_cast<long>(n);
+  const auto nn = static_cast<long>(n);
 #pragma omp parallel for schedule(static) if (nn >= detail::kParallelMin)
-    for (long k = 0; k < nn; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      cell_of_[i] = static_cast<std::uint32_t>(
-          (cell_coord(p.x[i], 0) * dims[1] + cell_coord(p.y[i], 1)) * dims[2] +
-          cell_coord(p.z[i], 2));
-    }
+  for (long k = 0; k < nn; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    cell_of_[i] = static_cast<std::uint32_t>(
+        (grid.coord(p.x[i], 0) * grid.dims[1] + grid.coord(p.y[i], 1)) * grid.dims[2] +
+        grid.coord(p.z[i], 2));
   }
-  bucket_sort(cell_of_, ncells, cell_start_, cell_items_);
+  bucket_sort(cell_of_, grid.cells, cell_start_, cell_items_);
+}
 
-  const bool permuted = reorder;
-  if (permuted) {
-    // Z-order (Morton) of the cells: neighbours in every direction land close in memory.
-    // Row-major order would put the x-neighbours a whole y-z slab apart, which at 1e5+
-    // particles no longer fits in L2. The non-empty cells are sorted by their code, and each
-    // cell's particles follow in index order (the bucket sort is stable): the order that
-    // sorting the particles by (code, index) gives, for a sort over fewer elements.
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
-    for (std::size_t c = 0; c < ncells; ++c) {
-      if (cell_start_[c + 1] == cell_start_[c]) continue;
-      const auto cl = static_cast<long>(c);
-      const auto cz = static_cast<std::uint64_t>(cl % dims[2]);
-      const auto cy = static_cast<std::uint64_t>((cl / dims[2]) % dims[1]);
-      const auto cx = static_cast<std::uint64_t>(cl / (dims[2] * dims[1]));
-      keyed.emplace_back((spread_bits(cx) << 2) | (spread_bits(cy) << 1) | spread_bits(cz),
-                         static_cast<std::uint32_t>(c));
-    }
-    std::sort(keyed.begin(), keyed.end());
-    old_ids_ = p.id;
-    // A cell's particles stay contiguous and in the same order under the new numbering,
-    // so cell_start_ is unchanged and cell_items_ only needs their new indices.
-    order.resize(n);
-    std::vector<std::uint32_t> items(n);
-    std::uint32_t k = 0;
-    for (const auto& key : keyed) {
-      const std::uint32_t c = key.second;
-      for (std::uint32_t q = cell_start_[c]; q < cell_start_[c + 1]; ++q, ++k) {
-        order[k] = cell_items_[q];
-        items[q] = k;
-      }
-    }
-    cell_items_.swap(items);
-    p.permute(order);
-    std::vector<std::uint32_t> cells(n);
-    for (std::size_t q = 0; q < n; ++q)
-      cells[q] = cell_of_[order[q]];
-    cell_of_.swap(cells);
+// Z-order (Morton) of the cells: neighbours in every direction land close in memory.
+// Row-major order would put the x-neighbours a whole y-z slab apart, which at 1e5+
+// particles no longer fits in L2. The non-empty cells are sorted by their code, and each
+// cell's particles follow in index order (the bucket sort is stable): the order that
+// sorting the particles by (code, index) gives, for a sort over fewer elements.
+void NeighborList::reorder_morton(ParticleData& p, const Grid& grid,
+                                  std::vector<std::uint32_t>& order) {
+  const std::size_t n = p.size();
+  const long* dims = grid.dims;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+  for (std::size_t c = 0; c < grid.cells; ++c) {
+    if (cell_start_[c + 1] == cell_start_[c]) continue;
+    const auto cl = static_cast<long>(c);
+    const auto cz = static_cast<std::uint64_t>(cl % dims[2]);
+    const auto cy = static_cast<std::uint64_t>((cl / dims[2]) % dims[1]);
+    const auto cx = static_cast<std::uint64_t>(cl / (dims[2] * dims[1]));
+    keyed.emplace_back((spread_bits(cx) << 2) | (spread_bits(cy) << 1) | spread_bits(cz),
+                       static_cast<std::uint32_t>(c));
   }
-  const std::vector<std::uint64_t>& old_ids = permuted ? old_ids_ : p.id;
-  // What the search reads of a candidate, copied in cell order: one sequential stream
-  // instead of five gathers per candidate.
+  std::sort(keyed.begin(), keyed.end());
+  // A cell's particles stay contiguous and in the same order under the new numbering,
+  // so cell_start_ is unchanged and cell_items_ only needs their new indices.
+  order.resize(n);
+  std::vector<std::uint32_t> items(n);
+  std::uint32_t k = 0;
+  for (const auto& key : keyed) {
+    const std::uint32_t c = key.second;
+    for (std::uint32_t q = cell_start_[c]; q < cell_start_[c + 1]; ++q, ++k) {
+      order[k] = cell_items_[q];
+      items[q] = k;
+    }
+  }
+  cell_items_.swap(items);
+  p.permute(order);
+  std::vector<std::uint32_t> cells(n);
+  for (std::size_t q = 0; q < n; ++q)
+    cells[q] = cell_of_[order[q]];
+  cell_of_.swap(cells);
+}
+
+// What the search reads of a candidate, copied in cell order: one sequential stream
+// instead of five gathers per candidate.
+void NeighborList::pack_cells(const ParticleData& p) {
+  const std::size_t n = p.size();
   cell_data_.resize(n);
-  {
-    const auto nn = static_cast<long>(n);
+  const auto nn = static_cast<long>(n);
 #pragma omp parallel for schedule(static) if (nn >= detail::kParallelMin)
-    for (long q = 0; q < nn; ++q) {
-      const std::uint32_t j = cell_items_[static_cast<std::size_t>(q)];
-      cell_data_[static_cast<std::size_t>(q)] = {p.x[j], p.y[j], p.z[j], p.radius[j], p.id[j], j};
-    }
+  for (long q = 0; q < nn; ++q) {
+    const std::uint32_t j = cell_items_[static_cast<std::size_t>(q)];
+    cell_data_[static_cast<std::size_t>(q)] = {p.x[j], p.y[j], p.z[j], p.radius[j], p.id[j], j};
   }
-  const CellItem* items = cell_data_.data();
+}
 
-  const bool with_roll = rolling_history;
-  const bool old_roll = old_roll_.size() == old_neighbors_.size() && !old_roll_.empty();
+// Every pair once: particle i meets the later particles of its own cell and the particles
+// of the 13 forward neighbour cells (half of the 26; the other half meet i from theirs).
+// Distance first: it rejects ~85 % of the candidates. The pair goes to its owner, the
+// particle with the smaller stable id. Dynamic: the search costs more where the charge is
+// dense; outputs are per chunk.
+void NeighborList::find_pairs(const ParticleData& p, const Grid& grid, double skin) {
+  const std::size_t n = p.size();
+  // The grid in locals of this frame, as the search loop has always read it.
+  const long dims[3] = {grid.dims[0], grid.dims[1], grid.dims[2]};
+  const PeriodicZ pz = periodic_z_;
+  const CellItem* items = cell_data_.data();
   const std::size_t nchunks = detail::chunk_count(n);
   if (chunks_.size() < nchunks) chunks_.resize(nchunks);
-  // 1. Every pair once: particle i meets the later particles of its own cell and the
-  //    particles of the 13 forward neighbour cells (half of the 26; the other half meet i
-  //    from theirs). Distance first: it rejects ~85 % of the candidates. The pair goes to its
-  //    owner, the particle with the smaller stable id. Dynamic: the search costs more where
-  //    the charge is dense; outputs are per chunk.
   detail::for_each_chunk_balanced(n, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     std::vector<FoundPair>& found = chunks_[chunk].found;
     found.clear();
@@ -322,45 +358,55 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
       }
     }
   });
+}
 
-  // 2. The pairs by owner (in chunk order; each owner's are sorted next, so the order does
-  //    not matter). Their counts are the new list's offsets (the old ones are in
-  //    old_offsets_ by now).
-  offsets.assign(n + 1, 0);
+// The pairs by owner (in chunk order; each owner's are sorted next, so the order does not
+// matter). Their counts are the new list's offsets (the old ones are in old_offsets_ by
+// now).
+void NeighborList::group_by_owner(std::size_t n) {
+  const std::size_t nchunks = detail::chunk_count(n);
+  offsets_.assign(n + 1, 0);
   for (std::size_t k = 0; k < nchunks; ++k) {
     for (const FoundPair& f : chunks_[k].found)
-      ++offsets[f.owner + 1];
+      ++offsets_[f.owner + 1];
   }
   for (std::size_t i = 0; i < n; ++i)
-    offsets[i + 1] += offsets[i];
-  cand_all_.resize(offsets[n]);
-  count_.assign(offsets.begin(), offsets.end() - 1);  // fill cursors
+    offsets_[i + 1] += offsets_[i];
+  cand_all_.resize(offsets_[n]);
+  count_.assign(offsets_.begin(), offsets_.end() - 1);  // fill cursors
   for (std::size_t k = 0; k < nchunks; ++k) {
     for (const FoundPair& f : chunks_[k].found)
       cand_all_[count_[f.owner]++] = {f.partner_id, f.partner};
   }
+}
 
-  // 3. Each owner's partners sorted by id and merged with its old list for the history,
-  //    written straight to the owner's slots (the counts above are the final ones).
-  const std::size_t slots = offsets[n];
-  neighbors.resize(slots);
-  shear.resize(slots);
-  roll.resize(with_roll ? slots : 0);
-  touching.resize(slots);
+// Each owner's partners sorted by id and merged with its old list for the history, written
+// straight to the owner's slots (the counts are the final ones). `order` is the build's
+// permutation (empty: none); `old_ids` the stable ids by old index.
+void NeighborList::merge_history(std::size_t n, const std::vector<std::uint32_t>& order,
+                                 const std::vector<std::uint64_t>& old_ids) {
+  const bool permuted = !order.empty();
+  const bool with_roll = rolling_history_;
+  const bool old_roll = old_roll_.size() == old_neighbors_.size() && !old_roll_.empty();
+  const std::size_t slots = offsets_[n];
+  neighbors_.resize(slots);
+  shear_.resize(slots);
+  roll_.resize(with_roll ? slots : 0);
+  touching_.resize(slots);
   detail::for_each_chunk_balanced(n, [&](std::size_t, std::size_t begin, std::size_t end) {
-    std::uint32_t* nbr = neighbors.data();
-    Spring* sh = shear.data();
-    Spring* rl = roll.data();
-    std::uint8_t* touch = touching.data();
+    std::uint32_t* nbr = neighbors_.data();
+    Spring* sh = shear_.data();
+    Spring* rl = roll_.data();
+    std::uint8_t* touch = touching_.data();
     for (std::size_t i = begin; i < end; ++i) {
-      const auto cand_begin = cand_all_.begin() + static_cast<std::ptrdiff_t>(offsets[i]);
-      const auto cand_end = cand_all_.begin() + static_cast<std::ptrdiff_t>(offsets[i + 1]);
+      const auto cand_begin = cand_all_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]);
+      const auto cand_end = cand_all_.begin() + static_cast<std::ptrdiff_t>(offsets_[i + 1]);
       std::sort(cand_begin, cand_end);
       // Merge with the old list of this particle (both sorted by partner id).
       const std::size_t oi = permuted ? order[i] : i;
       std::uint32_t s = old_offsets_[oi];
       const std::uint32_t se = old_offsets_[oi + 1];
-      std::uint32_t at = offsets[i];
+      std::uint32_t at = offsets_[i];
       for (auto it = cand_begin; it != cand_end; ++it, ++at) {
         const auto [pid, j] = *it;
         while (s < se && old_ids[old_neighbors_[s]] < pid)
@@ -378,40 +424,34 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
       }
     }
   });
+}
 
-  build_reaction_index();
-
-  // The previous list and the per-chunk buffers are only needed while building: give the
-  // memory back (re-allocating at the next build costs less than holding it every step).
-  // Unless rebuilds come often (a turning drum: every ~7 steps), when the allocations and
-  // first touches cost more than the memory.
-  if (!keep_build_buffers) {
-    HugeVector<std::uint32_t>().swap(old_neighbors_);
-    HugeVector<Spring>().swap(old_shear_);
-    HugeVector<Spring>().swap(old_roll_);
-    HugeVector<std::uint8_t>().swap(old_touching_);
-    std::vector<std::uint64_t>().swap(old_ids_);
-    std::vector<ChunkOut>().swap(chunks_);
-    std::vector<std::pair<std::uint64_t, std::uint32_t>>().swap(cand_all_);
-  }
-
-  x0_ = p.x;
-  y0_ = p.y;
-  z0_ = p.z;
+// The previous list and the per-chunk buffers are only needed while building: give the
+// memory back (re-allocating at the next build costs less than holding it every step).
+// Unless rebuilds come often (a turning drum: every ~7 steps), when the allocations and
+// first touches cost more than the memory (keep_build_buffers).
+void NeighborList::release_build_buffers() {
+  HugeVector<std::uint32_t>().swap(old_neighbors_);
+  HugeVector<Spring>().swap(old_shear_);
+  HugeVector<Spring>().swap(old_roll_);
+  HugeVector<std::uint8_t>().swap(old_touching_);
+  std::vector<std::uint64_t>().swap(old_ids_);
+  std::vector<ChunkOut>().swap(chunks_);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>>().swap(cand_all_);
 }
 
 void NeighborList::build_reaction_index() {
-  const std::size_t n = size(), slots = neighbors.size();
-  // The pairs across reaction blocks, transposed: partner j receives reaction[k] for k in
-  // [partner_offsets[j], partner_offsets[j + 1]), from its owners' slots in slot order (so
+  const std::size_t n = size(), slots = neighbors_.size();
+  // The pairs across reaction blocks, transposed: partner j receives reaction_[k] for k in
+  // [partner_offsets_[j], partner_offsets_[j + 1]), from its owners' slots in slot order (so
   // every particle gathers in one order, whatever the thread count). Counts by atomic
   // increments and a fill by atomic cursors, then each partner's few slots sorted: the
   // same index as a serial pass in slot order, on every thread.
-  partner_offsets.assign(n + 1, 0);
-  reaction_index.resize(slots);
-  const std::uint32_t* off = offsets.data();
-  const std::uint32_t* nbr = neighbors.data();
-  std::uint32_t* count = partner_offsets.data() + 1;
+  partner_offsets_.assign(n + 1, 0);
+  reaction_index_.resize(slots);
+  const std::uint32_t* off = offsets_.data();
+  const std::uint32_t* nbr = neighbors_.data();
+  std::uint32_t* count = partner_offsets_.data() + 1;
   for_each_chunk(n, [&](std::size_t, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       for (std::uint32_t s = off[i]; s < off[i + 1]; ++s) {
@@ -423,10 +463,10 @@ void NeighborList::build_reaction_index() {
     }
   });
   for (std::size_t j = 0; j < n; ++j)
-    partner_offsets[j + 1] += partner_offsets[j];
-  const std::uint32_t cross = partner_offsets[n];
+    partner_offsets_[j + 1] += partner_offsets_[j];
+  const std::uint32_t cross = partner_offsets_[n];
   cross_slots_.resize(cross);
-  fill_.assign(partner_offsets.begin(), partner_offsets.end() - 1);
+  fill_.assign(partner_offsets_.begin(), partner_offsets_.end() - 1);
   std::uint32_t* fill = fill_.data();
   std::uint32_t* cross_slot = cross_slots_.data();
   for_each_chunk(n, [&](std::size_t, std::size_t begin, std::size_t end) {
@@ -441,8 +481,8 @@ void NeighborList::build_reaction_index() {
       }
     }
   });
-  std::uint32_t* index = reaction_index.data();
-  const std::uint32_t* at = partner_offsets.data();
+  std::uint32_t* index = reaction_index_.data();
+  const std::uint32_t* at = partner_offsets_.data();
   for_each_chunk(n, [&](std::size_t, std::size_t begin, std::size_t end) {
     for (std::size_t j = begin; j < end; ++j) {
       std::sort(cross_slot + at[j], cross_slot + at[j + 1]);
@@ -454,13 +494,13 @@ void NeighborList::build_reaction_index() {
   // assign() would reallocate to the exact size whenever the list grows, and the kernel
   // then clears every fresh page (measured: 3 % of a 300k-particle run); keep some headroom
   // instead. All entries are zeroed, so the array's bytes depend on the list only.
-  if (reaction.capacity() < cross) {
+  if (reaction_.capacity() < cross) {
     HugeVector<PairReaction> grown;
     grown.reserve(cross + cross / 8);
-    reaction.swap(grown);
+    reaction_.swap(grown);
   }
-  reaction.resize(cross);
-  PairReaction* react = reaction.data();
+  reaction_.resize(cross);
+  PairReaction* react = reaction_.data();
   const auto nc = static_cast<long>(cross);
 #pragma omp parallel for schedule(static) if (nc >= detail::kParallelMin)
   for (long k = 0; k < nc; ++k)
@@ -469,23 +509,16 @@ void NeighborList::build_reaction_index() {
 
 std::size_t NeighborList::bytes() const {
   auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t b = cap(offsets) + cap(neighbors) + cap(shear) + cap(roll) + cap(touching) +
-                  cap(reaction) + cap(reaction_index) + cap(partner_offsets) + cap(cross_slots_) +
-                  cap(fill_) + cap(x0_) + cap(y0_) + cap(z0_) + cap(cell_of_) + cap(cell_start_) +
-                  cap(cell_items_) + cap(cell_data_) + cap(count_) + cap(old_offsets_) +
-                  cap(old_neighbors_) + cap(old_shear_) + cap(old_roll_) + cap(old_touching_) +
-                  cap(old_ids_) + cap(cand_all_);
+  std::size_t b = cap(offsets_) + cap(neighbors_) + cap(shear_) + cap(roll_) + cap(touching_) +
+                  cap(reaction_) + cap(reaction_index_) + cap(partner_offsets_) +
+                  cap(cross_slots_) + cap(fill_) + cap(x0_) + cap(y0_) + cap(z0_) + cap(cell_of_) +
+                  cap(cell_start_) + cap(cell_items_) + cap(cell_data_) + cap(count_) +
+                  cap(old_offsets_) + cap(old_neighbors_) + cap(old_shear_) + cap(old_roll_) +
+                  cap(old_touching_) + cap(old_ids_) + cap(cand_all_);
   for (const auto& c : chunks_) {
     b += cap(c.found);
   }
   return b;
-}
-
-void NeighborList::set_reference_positions(std::vector<double> x0, std::vector<double> y0,
-                                           std::vector<double> z0) {
-  x0_ = std::move(x0);
-  y0_ = std::move(y0);
-  z0_ = std::move(z0);
 }
 
 }  // namespace sagmill::dem

@@ -157,7 +157,7 @@ void Simulation::initialize() {
                       fmt(cell) + " m (r_max " + fmt(rmax) + " m, skin " + fmt(skin_) +
                       " m), i.e. be >= " + fmt(3.0 * cell) + " m");
   }
-  nl_.periodic_z = settings_.periodic_z;
+  nl_.set_periodic_z(settings_.periodic_z);
   // Particles appended since the last build keep no wall history yet.
   if (wall_offsets_.empty()) wall_offsets_.assign(1, 0);
   wall_offsets_.resize(p_.size() + 1, wall_offsets_.back());
@@ -165,7 +165,7 @@ void Simulation::initialize() {
   while (scratch_.size() < threads)
     scratch_.push_back(std::make_unique<Scratch>());
   pack_all();
-  nl_.rolling_history = model_.rolling() == RollingKind::epsd;
+  nl_.set_rolling_history(model_.rolling() == RollingKind::epsd);
   rebuild(settings_.reorder_every > 0);
   compute_forces(0.0, 0.0, false);
   initialized_ = true;
@@ -174,7 +174,7 @@ void Simulation::initialize() {
 void Simulation::rebuild(bool reorder) {
   sync_soa();
   // Frequent rebuilds keep the list's build buffers instead of allocating them anew.
-  nl_.keep_build_buffers = step_ - step_at_last_rebuild_ < 20;
+  nl_.set_keep_build_buffers(step_ - step_at_last_rebuild_ < 20);
   step_at_last_rebuild_ = step_;
   nl_.build(p_, skin_, reorder, order_);
   if (!order_.empty()) {
@@ -388,7 +388,7 @@ void Simulation::pair_forces(double dt, double kick, bool drift, bool lazy) {
   // dt by value: captured by reference it was reloaded through two pointers per contact.
   // Cost of a chunk: its listed pairs, its touching pairs (several times dearer) and its
   // particles. Only the split between threads depends on it, never a result.
-  const std::uint32_t* slots = nl_.offsets.data();
+  const std::uint32_t* slots = nl_.offsets().data();
   const std::size_t n = p_.size();
   auto cost = [&](std::size_t c) {
     const std::size_t b = c * detail::kChunk, e = std::min(n, b + detail::kChunk);
@@ -409,13 +409,13 @@ void Simulation::pair_forces(double dt, double kick, bool drift, bool lazy) {
         const std::size_t nm = model_.material_count();
         const bool record = record_impacts_;
         const double max_ov = settings_.max_overlap_fraction;
-        const std::uint32_t* off = nl_.offsets.data();
-        const std::uint32_t* nbr = nl_.neighbors.data();
-        Spring* shear = nl_.shear.data();
-        Spring* roll = nl_.roll.data();  // empty unless EPSD
-        std::uint8_t* touching = nl_.touching.data();
-        PairReaction* reaction = nl_.reaction.data();
-        const std::uint32_t* reaction_index = nl_.reaction_index.data();
+        const std::uint32_t* off = nl_.offsets().data();
+        const std::uint32_t* nbr = nl_.neighbors().data();
+        Spring* shear = nl_.shear_data();
+        Spring* roll = nl_.roll_data();  // empty unless EPSD
+        std::uint8_t* touching = nl_.touching_data();
+        PairReaction* reaction = nl_.reaction_data();
+        const std::uint32_t* reaction_index = nl_.reaction_index().data();
         const KernelPos* pos = kpos_.data();
         const std::size_t nslots = nl_.pair_count();
         constexpr std::size_t kPrefetch = 8;
@@ -606,7 +606,7 @@ void Simulation::gather_forces(double dt, double kick, bool drift, bool lazy) {
   // touch a wall. Static blocks (each core reads what it wrote in the pair pass) of equal
   // cost: reactions to add, particles, and the wall calls of spheres a wall can reach (dear
   // for the mesh).
-  const std::uint32_t* partner_at = nl_.partner_offsets.data();
+  const std::uint32_t* partner_at = nl_.partner_offsets().data();
   const std::size_t n = p_.size();
   auto cost = [&](std::size_t c) {
     const std::size_t b = c * detail::kChunk, e = std::min(n, b + detail::kChunk);
@@ -637,8 +637,8 @@ void Simulation::integrate_chunk(std::size_t chunk, std::size_t begin, std::size
   // forces unless a hook that reads them is set: skip those stores (120 bytes per particle-step of
   // memory traffic); sync_soa() restores them before a rebuild, and the last step stores all.
   const bool store = !lazy;
-  const std::uint32_t* poff = nl_.partner_offsets.data();
-  const PairReaction* reaction = nl_.reaction.data();
+  const std::uint32_t* poff = nl_.partner_offsets().data();
+  const PairReaction* reaction = nl_.reaction().data();
   const double *x0 = nl_.reference_x(), *y0 = nl_.reference_y(), *z0 = nl_.reference_z();
   const std::uint64_t* wall_reach = wall_reach_.data();
   std::uint32_t* wall_count = wall_count_.data();
@@ -801,8 +801,8 @@ double Simulation::potential_energy() const {
     double u = -p_.mass[i] * dot(g, xi);
     const double ri = p_.radius[i];
     const int mi = p_.material[i];
-    for (std::uint32_t s = nl_.offsets[i]; s < nl_.offsets[i + 1]; ++s) {
-      const std::uint32_t j = nl_.neighbors[s];
+    for (std::uint32_t s = nl_.offsets()[i]; s < nl_.offsets()[i + 1]; ++s) {
+      const std::uint32_t j = nl_.neighbors()[s];
       const double cut = ri + p_.radius[j];
       Vec3 d = xi - p_.position(j);
       if (settings_.periodic_z.enabled) d.z = settings_.periodic_z.image(d.z);
@@ -870,10 +870,10 @@ void Simulation::check_wall_materials() const {
 void Simulation::particle_contact_counts(std::vector<std::uint32_t>& out) const {
   const std::size_t n = p_.size();
   out.assign(n, 0);
-  if (nl_.offsets.size() == n + 1) {
+  if (nl_.offsets().size() == n + 1) {
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t s = nl_.offsets[i]; s < nl_.offsets[i + 1]; ++s) {
-        if (nl_.touching[s]) ++out[i], ++out[nl_.neighbors[s]];
+      for (std::uint32_t s = nl_.offsets()[i]; s < nl_.offsets()[i + 1]; ++s) {
+        if (nl_.touching()[s]) ++out[i], ++out[nl_.neighbors()[s]];
       }
     }
   }

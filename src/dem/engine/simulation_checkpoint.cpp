@@ -1,6 +1,7 @@
 // Checkpoints of the Simulation: everything the next step reads, saved as raw bytes so that
-// a restored run continues bit-identically to one that was never stopped. The walls'
-// states are saved by each wall (Wall::save_state, beside its class).
+// a restored run continues bit-identically to one that was never stopped. The neighbour
+// list saves its own arrays (NeighborList::save_state, neighbor_list_checkpoint.cpp) and
+// the walls theirs (Wall::save_state, beside each class).
 #include <cstring>
 #include <sstream>
 
@@ -34,8 +35,8 @@ std::string setup_fingerprint(const SimulationSettings& s, std::size_t materials
   return o.str();
 }
 
-// Every array of the particle state and of the neighbour list, by section name: save and
-// restore visit the same list, so they cannot drift apart.
+// Every array of the particle state, by section name: save and restore visit the same
+// list, so they cannot drift apart.
 template <class F>
 void visit_particle_arrays(ParticleData& p, F&& f) {
   f("sim.p.x", p.x), f("sim.p.y", p.y), f("sim.p.z", p.z);
@@ -45,12 +46,6 @@ void visit_particle_arrays(ParticleData& p, F&& f) {
   f("sim.p.tx", p.tx), f("sim.p.ty", p.ty), f("sim.p.tz", p.tz);
   f("sim.p.radius", p.radius), f("sim.p.mass", p.mass), f("sim.p.inertia", p.inertia);
   f("sim.p.material", p.material), f("sim.p.id", p.id);
-}
-
-template <class F>
-void visit_list_arrays(NeighborList& nl, F&& f) {
-  f("sim.nl.offsets", nl.offsets), f("sim.nl.neighbors", nl.neighbors);
-  f("sim.nl.shear", nl.shear), f("sim.nl.roll", nl.roll), f("sim.nl.touching", nl.touching);
 }
 
 }  // namespace
@@ -75,14 +70,7 @@ void Simulation::save_state(io::CheckpointFile& f) const {
   visit_particle_arrays(const_cast<ParticleData&>(p_), put);  // read only
   put_raw(f, "sim.index_of_id", index_of_id_);
   // Neighbour list with its history and the reference positions of the skin test.
-  visit_list_arrays(const_cast<NeighborList&>(nl_), put);
-  const std::size_t nref = nl_.offsets.empty() ? 0 : p_.size();
-  f.put("sim.nl.x0",
-        std::string(reinterpret_cast<const char*>(nl_.reference_x()), nref * sizeof(double)));
-  f.put("sim.nl.y0",
-        std::string(reinterpret_cast<const char*>(nl_.reference_y()), nref * sizeof(double)));
-  f.put("sim.nl.z0",
-        std::string(reinterpret_cast<const char*>(nl_.reference_z()), nref * sizeof(double)));
+  nl_.save_state(f);
   // Wall contact history and loads.
   put_raw(f, "sim.wall_offsets", wall_offsets_);
   put_raw(f, "sim.wall_entries", wall_entries_);
@@ -139,29 +127,9 @@ void Simulation::restore_state(const io::CheckpointFile& f) {
                        " has an unknown material or an inconsistent id");
     }
   }
-  nl_.rolling_history = model_.rolling() == RollingKind::epsd;
-  nl_.periodic_z = settings_.periodic_z;
-  visit_list_arrays(nl_, [&](const char* name, auto& v) { get_raw(f, name, v); });
-  std::vector<double> x0, y0, z0;
-  get_raw(f, "sim.nl.x0", x0);
-  get_raw(f, "sim.nl.y0", y0);
-  get_raw(f, "sim.nl.z0", z0);
-  const std::size_t slots = nl_.neighbors.size();
-  const bool consistent = nl_.offsets.size() == n + 1 && nl_.offsets.back() == slots &&
-                          nl_.shear.size() == slots && nl_.touching.size() == slots &&
-                          x0.size() == n && y0.size() == n && z0.size() == n &&
-                          (nl_.rolling_history ? nl_.roll.size() == slots : nl_.roll.empty());
-  if (!consistent) throw InputError("checkpoint: the neighbour list does not match the particles");
-  for (std::size_t s = 0; s < slots; ++s) {
-    if (nl_.neighbors[s] >= n) {
-      throw InputError("checkpoint: neighbour list slot " + std::to_string(s) + " is out of range");
-    }
-  }
-  nl_.set_reference_positions(std::move(x0), std::move(y0), std::move(z0));
-  // The reaction index is derived from the list (format 1 files also hold one, in an older
-  // layout; it is not read). The reactions start at zero, as after a build; the next pair
-  // pass writes every touching pair's before the gather reads it.
-  nl_.build_reaction_index();
+  nl_.set_rolling_history(model_.rolling() == RollingKind::epsd);
+  nl_.set_periodic_z(settings_.periodic_z);
+  nl_.restore_state(f, n);
   get_raw(f, "sim.wall_offsets", wall_offsets_);
   get_raw(f, "sim.wall_entries", wall_entries_);
   get_raw(f, "sim.wall_count", wall_count_);
