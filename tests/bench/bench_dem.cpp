@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "sagmill/dem/engine/neighbor_list.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
 #include "sagmill/dem/engine/walls.hpp"
 

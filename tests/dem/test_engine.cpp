@@ -11,6 +11,7 @@
 #include <set>
 
 #include "dem_test_setup.hpp"
+#include "sagmill/dem/engine/neighbor_list.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
 #include "sagmill/dem/engine/time_step.hpp"
 #include "sagmill/dem/engine/walls.hpp"
@@ -269,6 +270,31 @@ TEST(Simulation, TangentialHistorySurvivesAddingParticles) {
   const double plain = run(false), added = run(true);
   EXPECT_LT(plain, 0.0);
   EXPECT_NEAR(added / plain, 1.0, 1e-9);
+}
+
+// The hook contract: inside step(n) a hook registered with reads_particles = false runs
+// while the particle arrays lag the engine's packed state, so reading them there is an
+// error, not a stale value; the count is always there. A hook that reads sees each step's
+// positions, and an error thrown out of a step leaves a synchronised state.
+TEST(Simulation, HookThatPromisedNotToReadParticlesGetsAnErrorIfItDoes) {
+  Simulation sim(no_gravity(), table1(pair(0.5, 0.8)));
+  sim.add_particle({{0.0, 0, 0}, {0.1, 0, 0}, {}, 0.0375, kOre});
+  sim.add_particle({{1.0, 0, 0}, {}, {}, 0.0375, kOre});
+  std::size_t counted = 0;
+  sim.set_pre_force_hook([&](Simulation& s, double) { counted = s.particle_count(); }, false);
+  sim.step(3);
+  EXPECT_EQ(counted, 2u);
+  sim.set_pre_force_hook([&](Simulation& s, double) { (void)s.particles(); }, false);
+  EXPECT_THROW(sim.step(3), SimulationError);
+  EXPECT_NO_THROW((void)sim.particles());
+  std::vector<double> seen;
+  sim.set_pre_force_hook(
+      [&](Simulation& s, double) { seen.push_back(s.particles().x[s.index_of(0)]); });
+  sim.step(3);
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_LT(seen[0], seen[1]);
+  EXPECT_LT(seen[1], seen[2]);
+  EXPECT_EQ(seen[2], sim.particles().x[sim.index_of(0)]);
 }
 
 TEST(Walls, RestingSphereLoadsThePlaneWithItsWeight) {

@@ -10,6 +10,7 @@
 
 #include "mill_test_util.hpp"
 #include "sagmill/dem/drum/mill.hpp"
+#include "sagmill/dem/engine/neighbor_list.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
 

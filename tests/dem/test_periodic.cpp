@@ -13,6 +13,7 @@
 #include <string>
 
 #include "dem_test_setup.hpp"
+#include "sagmill/dem/engine/neighbor_list.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
 #include "sagmill/dem/engine/walls.hpp"
 #include "sagmill/io/checkpoint_file.hpp"

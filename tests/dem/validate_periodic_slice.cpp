@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mill_test_util.hpp"
+#include "sagmill/dem/engine/neighbor_list.hpp"
 #include "sagmill/dem/measure/batch_means.hpp"
 
 namespace sagmill::dem {

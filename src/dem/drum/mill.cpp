@@ -392,7 +392,7 @@ void Mill::hook(double engine_time) {
   if (mesh_wall_ != nullptr) {
     // The mill's frame is the master; the wall's own frame is driven and follows it.
     mesh_wall_->motion().set_state(engine_time, frame_.angle(), frame_.omega());
-    const std::size_t n = sim_->particles().size();
+    const std::size_t n = sim_->particle_count();
     const std::size_t stale = mesh_wall_->stale_queries();
     stale_total_ += stale >= stale_seen_ ? stale - stale_seen_ : stale;
     stale_seen_ = stale;

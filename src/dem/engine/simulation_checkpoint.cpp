@@ -5,8 +5,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "dem/engine/simulation_impl.hpp"
 #include "dem/engine/state_bytes.hpp"
-#include "sagmill/dem/engine/simulation.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/error.hpp"
 
@@ -50,7 +50,7 @@ void visit_particle_arrays(ParticleData& p, F&& f) {
 
 }  // namespace
 
-void Simulation::save_state(io::CheckpointFile& f) const {
+void Simulation::Impl::save_state(io::CheckpointFile& f) const {
   if (!initialized_) throw InputError("checkpoint: the simulation has not been initialised");
   f.put_u64("sim.format", kStateFormat);
   f.put_string("sim.setup", setup_fingerprint(settings_, materials_.size(), walls_.size()));
@@ -80,7 +80,7 @@ void Simulation::save_state(io::CheckpointFile& f) const {
     f.put("sim.wall." + std::to_string(w), walls_[w]->save_state());
 }
 
-void Simulation::restore_state(const io::CheckpointFile& f) {
+void Simulation::Impl::restore_state(const io::CheckpointFile& f) {
   if (!supported_format(f.get_u64("sim.format"))) {
     throw InputError("checkpoint: engine state format " + std::to_string(f.get_u64("sim.format")) +
                      " is not one of the supported 1 and " + std::to_string(kStateFormat));
