@@ -8,8 +8,8 @@
 
 #include "dem/contact/two_lanes.hpp"
 #include "sagmill/dem/contact/contact_law.hpp"
+#include "sagmill/dem/engine/impact_event.hpp"
 #include "sagmill/dem/engine/neighbor_list.hpp"
-#include "sagmill/dem/engine/simulation.hpp"
 
 namespace sagmill::dem::detail {
 
