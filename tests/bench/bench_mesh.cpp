@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -92,11 +93,12 @@ BENCHMARK(BM_ExactContact);
 void BM_FindContacts(benchmark::State& state) {
   const Setup& s = Setup::get();
   const int threads = static_cast<int>(state.range(0));
-  MeshDrumWall wall(s.mesh, RotatingFrame(OmegaSchedule::constant(1.5)), 0);
-  wall.set_time(0.0);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(1.5));
+  MeshDrumWall wall(s.mesh, motion, 0);
+  motion->advance_to(0.0);
   const std::size_t n = s.x.size();
   wall.rebuild(n, s.x.data(), s.y.data(), s.z.data(), s.r.data(), kSkin);
-  wall.set_time(1e-3);  // turned by 4.5 mm at the shell: the cache still serves
+  motion->advance_to(1e-3);  // turned by 4.5 mm at the shell: the cache still serves
   std::vector<std::vector<WallContact>> out(n);
   const auto count = static_cast<std::ptrdiff_t>(n);
   for (auto _ : state) {
@@ -116,7 +118,8 @@ BENCHMARK(BM_FindContacts)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMill
 void BM_Rebuild(benchmark::State& state) {
   const Setup& s = Setup::get();
   omp_set_num_threads(static_cast<int>(state.range(0)));
-  MeshDrumWall wall(s.mesh, RotatingFrame(OmegaSchedule::constant(1.5)), 0);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(1.5));
+  MeshDrumWall wall(s.mesh, motion, 0);
   const std::size_t n = s.x.size();
   for (auto _ : state) {
     wall.rebuild(n, s.x.data(), s.y.data(), s.z.data(), s.r.data(), kSkin);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "dem_test_setup.hpp"
+#include "sagmill/dem/drum/cylinder_wall.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
 #include "sagmill/dem/engine/walls.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
@@ -26,9 +27,10 @@ std::unique_ptr<Simulation> drum(const std::string& rolling, bool particles) {
   s.model.rolling = rolling;
   s.reorder_every = 2;
   auto sim = std::make_unique<Simulation>(s, table1(pair(0.5, 0.5, 0.05)));
-  auto cyl = std::make_unique<CylinderWall>(0.5, kLiner, -0.15, 0.15);
-  cyl->set_angular_velocity_function([](double t) { return t < 0.02 ? 0.0 : 4.0; });
-  sim->add_wall(std::move(cyl));
+  const auto motion = std::make_shared<DrumMotion>();  // driven by the hook
+  sim->add_wall(std::make_unique<CylinderWall>(0.5, kLiner, motion, -0.15, 0.15));
+  sim->set_pre_force_hook(
+      [motion](Simulation&, double t) { motion->set_speed(t < 0.02 ? 0.0 : 4.0); }, false);
   sim->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, -0.15}, Vec3{0, 0, 1}, kLiner));
   sim->add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0.15}, Vec3{0, 0, -1}, kLiner));
   if (particles) {

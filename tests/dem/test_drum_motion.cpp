@@ -1,4 +1,4 @@
-// The rotating drum frame: θ(t) from ω(t) (constant, ramp, schedule, driven), world ↔ drum
+// The drum's motion: θ(t) from ω(t) (constant, ramp, schedule, driven), world ↔ drum
 // transforms, and the wall velocity ω ẑ × r.
 #include <gtest/gtest.h>
 
@@ -36,8 +36,8 @@ TEST(DrumMotion, ConstantRampAndScheduleAnglesAreExactIntegrals) {
 }
 
 TEST(DrumMotion, TransformsRoundTripAndWallVelocityIsOmegaCrossR) {
-  RotatingFrame f(OmegaSchedule::constant(1.5));
-  f.set_time(0.7);
+  DrumMotion f(OmegaSchedule::constant(1.5));
+  f.advance_to(0.7);
   EXPECT_DOUBLE_EQ(f.angle(), 1.05);
   const Vec3 p{1.2, -2.5, 3.3};
   const Vec3 back = f.to_world(f.to_drum(p));
@@ -51,47 +51,64 @@ TEST(DrumMotion, TransformsRoundTripAndWallVelocityIsOmegaCrossR) {
   EXPECT_EQ(v, (Vec3{-1.5 * p.y, 1.5 * p.x, 0.0}));
   EXPECT_NEAR(dot(v, Vec3{p.x, p.y, 0}), 0.0, 1e-15);
   // A point fixed in the drum moves with exactly that velocity (central difference).
-  RotatingFrame g(OmegaSchedule::ramp(0.5, 1.5, 0.0, 2.0));
+  DrumMotion g(OmegaSchedule::ramp(0.5, 1.5, 0.0, 2.0));
   const Vec3 q_drum{2.0, 1.0, 0.5};
   const double t = 0.9, h = 1e-6;
-  g.set_time(t + h);
+  g.advance_to(t + h);
   const Vec3 a = g.to_world(q_drum);
-  g.set_time(t - h);
+  g.advance_to(t - h);
   const Vec3 b = g.to_world(q_drum);
-  g.set_time(t);
+  g.advance_to(t);
   const Vec3 fd = (a - b) / (2 * h);
   EXPECT_LE(norm(fd - g.wall_velocity(g.to_world(q_drum))), 1e-8);
 }
 
 TEST(DrumMotion, DrivenModeFollowsTheCallerStepByStep) {
-  RotatingFrame f;
-  EXPECT_EQ(f.mode(), RotatingFrame::Mode::driven);
-  f.set_omega(1.0);
-  f.set_time(0.5);
-  f.set_omega(2.0);
-  f.set_time(1.0);
+  DrumMotion f;
+  EXPECT_EQ(f.mode(), DrumMotion::Mode::driven);
+  EXPECT_EQ(f.omega(), 0.0);
+  f.set_speed(1.0);
+  f.advance_to(0.5);
+  f.set_speed(2.0);
+  f.advance_to(1.0);
   EXPECT_DOUBLE_EQ(f.angle(), 0.5 + 1.0);
   EXPECT_DOUBLE_EQ(f.omega(), 2.0);
-  EXPECT_THROW(f.set_time(0.9), InputError);
-  RotatingFrame p(OmegaSchedule::constant(1.0));
-  EXPECT_THROW(p.set_omega(2.0), std::logic_error);
+  EXPECT_THROW(f.advance_to(0.9), InputError);
+  EXPECT_THROW(f.set_speed(std::nan("")), InputError);
   f.set_state(10.0, 3.0, 0.25);
   EXPECT_EQ(f.angle(), 3.0);
   EXPECT_EQ(f.omega(), 0.25);
 }
 
+// A drive taking over a scheduled drum: from the schedule's time and angle on, at its ω.
+TEST(DrumMotion, ADriveTakesOverAScheduledDrumWhereItIs) {
+  DrumMotion p(OmegaSchedule::constant(1.0));
+  EXPECT_EQ(p.mode(), DrumMotion::Mode::scheduled);
+  p.advance_to(2.0);
+  const double theta = p.angle();
+  const Vec3 q = p.to_world({1.0, 0.0, 0.0});
+  p.set_speed(2.0);
+  EXPECT_TRUE(p.driven());
+  EXPECT_EQ(p.time(), 2.0);
+  EXPECT_EQ(p.angle(), theta);
+  EXPECT_EQ(p.to_world({1.0, 0.0, 0.0}), q);  // the pose is the same
+  EXPECT_EQ(p.omega(), 2.0);
+  p.advance_to(2.5);
+  EXPECT_DOUBLE_EQ(p.angle(), theta + 2.0 * 0.5);
+}
+
 TEST(DrumMotion, FromConfig) {
   auto load = [](const std::string& text) {
     const io::Config c = io::Config::parse(text, "m.toml");
-    RotatingFrame f = RotatingFrame::from_config(c.root().section("motion"));
+    DrumMotion f = DrumMotion::from_config(c.root().section("motion"));
     c.reject_unknown_keys();
     return f;
   };
   EXPECT_DOUBLE_EQ(load("[motion]\nomega_rad_s = 1.5\n").schedule().omega(3.0), 1.5);
-  const RotatingFrame r =
+  const DrumMotion r =
       load("[motion]\nmode = \"ramp\"\nomega_rad_s = 1.6\nramp_start_s = 0.0\nramp_end_s = 2.0\n");
   EXPECT_DOUBLE_EQ(r.schedule().omega(1.0), 0.8);
-  const RotatingFrame s = load(
+  const DrumMotion s = load(
       "[motion]\nmode = \"schedule\"\nschedule_time_s = [0, 1, 2]\n"
       "schedule_omega_rad_s = [0, 1.5, 1.5]\n");
   EXPECT_DOUBLE_EQ(s.schedule().omega(0.5), 0.75);

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "dem_test_setup.hpp"
+#include "sagmill/dem/drum/cylinder_wall.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
 #include "sagmill/dem/engine/time_step.hpp"
 #include "sagmill/dem/engine/walls.hpp"
@@ -288,10 +289,10 @@ TEST(Walls, RestingSphereLoadsThePlaneWithItsWeight) {
 }
 
 TEST(Walls, CylinderInnerSideAndRotation) {
-  CylinderWall c(1.0, 0, -0.5, 0.5);
-  c.set_angular_velocity_function([](double t) { return 2.0 * t; });
-  c.set_time(0.75);
-  EXPECT_EQ(c.angular_velocity(), 1.5);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::ramp(0.0, 2.0, 0.0, 1.0));
+  CylinderWall c(1.0, 0, motion, -0.5, 0.5);
+  motion->advance_to(0.75);  // ω = 2 t
+  EXPECT_EQ(c.motion().omega(), 1.5);
   std::vector<WallContact> out;
   c.find_contacts(0, {0.0, -0.97, 0.0}, 0.05, out);
   ASSERT_EQ(out.size(), 1u);
@@ -303,6 +304,31 @@ TEST(Walls, CylinderInnerSideAndRotation) {
   c.find_contacts(0, {0.0, -0.97, 0.7}, 0.05, out);  // beyond the shell's end
   c.find_contacts(0, {0.0, 0.5, 0.0}, 0.05, out);    // well inside
   EXPECT_TRUE(out.empty());
+  EXPECT_THROW(CylinderWall(1.0, 0, nullptr), sagmill::InputError);
+}
+
+// The drum's end plates turn with the same motion as its shell: one DrumMotion, read by
+// both, and a new speed reaches both at once.
+TEST(Walls, EndPlatesTurnWithTheShellsMotion) {
+  const auto motion = std::make_shared<DrumMotion>();
+  CylinderWall shell(1.0, 0, motion, 0.0, 0.4);
+  EndPlate near_end(0.0, 1.0, 1.0, 0, motion), far_end(0.4, -1.0, 1.0, 0, motion);
+  motion->set_speed(2.0);
+  std::vector<WallContact> out;
+  shell.find_contacts(0, {0.0, -0.97, 0.2}, 0.05, out);
+  near_end.find_contacts(0, {0.3, -0.5, 0.04}, 0.05, out);
+  far_end.find_contacts(0, {0.3, -0.5, 0.37}, 0.05, out);
+  near_end.find_contacts(0, {0.3, -0.5, 0.2}, 0.05, out);  // far from either plate
+  far_end.find_contacts(0, {1.2, 0.0, 0.37}, 0.05, out);   // beyond the plate's rim
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_NEAR(out[1].overlap, 0.01, 1e-12);
+  EXPECT_EQ(out[1].normal, (Vec3{0.0, 0.0, 1.0}));
+  EXPECT_EQ(out[2].normal, (Vec3{0.0, 0.0, -1.0}));
+  for (const WallContact& w : out) {
+    EXPECT_EQ(w.wall_velocity, motion->wall_velocity(w.point));
+    EXPECT_EQ(w.wall_angular_velocity, (Vec3{0.0, 0.0, 2.0}));
+  }
+  EXPECT_EQ(out[1].wall_velocity, (Vec3{1.0, 0.6, 0.0}));  // 2 ẑ × (0.3, −0.5)
 }
 
 // A drum turning counter-clockwise drags a resting charge up its rising (+x) side:
@@ -310,9 +336,8 @@ TEST(Walls, CylinderInnerSideAndRotation) {
 TEST(Walls, RotatingDrumDrawsPower) {
   SimulationSettings s;
   Simulation sim(s, table1(pair(0.5, 0.5, 0.05)));
-  auto drum = std::make_unique<CylinderWall>(0.5, kLiner, -0.05, 0.05);
-  CylinderWall* cyl = drum.get();
-  sim.add_wall(std::move(drum));
+  const auto motion = std::make_shared<DrumMotion>();  // driven from the hook
+  sim.add_wall(std::make_unique<CylinderWall>(0.5, kLiner, motion, -0.05, 0.05));
   sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, -0.05}, Vec3{0, 0, 1}, kLiner));
   sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0.05}, Vec3{0, 0, -1}, kLiner));
   for (int k = 0; k < 8; ++k) {
@@ -322,7 +347,7 @@ TEST(Walls, RotatingDrumDrawsPower) {
   double seen_t = -1.0;
   sim.set_pre_force_hook([&](Simulation&, double t) {
     seen_t = t;
-    cyl->set_angular_velocity(t < 0.2 ? 0.0 : 3.0);
+    motion->set_speed(t < 0.2 ? 0.0 : 3.0);
   });
   sim.initialize();
   sim.step(static_cast<std::uint64_t>(0.6 / sim.time_step()));
@@ -343,9 +368,9 @@ TEST(Walls, RollingResistanceActsOnSpinRelativeToTurningWall) {
   // chosen so that its contact point moves with the wall (no slip, no tangential force).
   auto torque_on_sphere = [&](double wall_omega, double sphere_omega, double* normal_force) {
     Simulation sim(no_gravity("cdt"), table1(pair(0.5, 0.5, 0.05)));
-    auto drum = std::make_unique<CylinderWall>(shell, kLiner);
-    drum->set_angular_velocity(wall_omega);
-    sim.add_wall(std::move(drum));
+    const auto motion = std::make_shared<DrumMotion>();
+    motion->set_speed(wall_omega);
+    sim.add_wall(std::make_unique<CylinderWall>(shell, kLiner, motion));
     const double vx = wall_omega * shell - sphere_omega * arm;
     sim.add_particle({{0.0, -rho, 0.0}, {vx, 0.0, 0.0}, {0.0, 0.0, sphere_omega}, radius, kOre});
     sim.initialize();
@@ -386,7 +411,7 @@ TEST(Determinism, BitIdenticalForOneAndTwoThreads) {
     }
     sim->add_wall(
         std::make_unique<BoxWall>(Vec3{-0.406, -0.406, -0.406}, Vec3{0.406, 1.0, 0.406}, kLiner));
-    sim->add_wall(std::make_unique<CylinderWall>(0.558, kLiner));
+    sim->add_wall(std::make_unique<CylinderWall>(0.558, kLiner, std::make_shared<DrumMotion>()));
     EXPECT_GT(sim->particles().size(), kSerialBelow);
     sim->step(300);
     EXPECT_GT(sim->neighbor_rebuilds(), 2u);

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <random>
 
@@ -66,9 +67,10 @@ Charge near_shell(int n, unsigned seed) {
 TEST(MeshDrumWall, RestingOnTheShellGivesTheShellContactAndWallVelocity) {
   DrumParameters p;
   p.lifters.count = 0;  // plain shell: every facet a plane at distance R cos(π/S)
-  MeshDrumWall w(generate_drum_mesh(p), RotatingFrame(OmegaSchedule::constant(1.5)), 3);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(1.5));
+  MeshDrumWall w(generate_drum_mesh(p), motion, 3);
   EXPECT_EQ(w.material(), 3);
-  w.set_time(0.4);  // θ = 0.6 rad
+  motion->advance_to(0.4);  // θ = 0.6 rad
   // The facet between shell vertices k and k+1 has its mid-normal at drum angle (k+½)·seg.
   const double seg = 2 * kPi / p.shell_segments;
   const double a_drum = 10.5 * seg;
@@ -94,19 +96,19 @@ TEST(MeshDrumWall, RestingOnTheShellGivesTheShellContactAndWallVelocity) {
 }
 
 TEST(MeshDrumWall, CacheStaysExactWhileTheDrumTurnsAndFallsBackWhenItTurnsTooFar) {
-  MeshDrumWall w(generate_drum_mesh(DrumParameters{}), RotatingFrame(OmegaSchedule::constant(1.6)),
-                 0);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(1.6));
+  MeshDrumWall w(generate_drum_mesh(DrumParameters{}), motion, 0);
   const Charge ch = near_shell(1500, 4);
   const std::size_t n = ch.x.size();
   const double skin = 0.01;
-  w.set_time(0.0);
+  motion->advance_to(0.0);
   w.rebuild(n, ch.x.data(), ch.y.data(), ch.z.data(), ch.r.data(), skin);
   std::size_t touching = 0;
   std::vector<WallContact> got;
   // Turn the drum in small steps: at the shell 1.6 rad/s × 3 m = 4.8 m/s, so 1 ms turns it
   // by 4.8 mm (< skin/2 + allowance = 15 mm): the cache must serve every query.
   for (double t : {0.0005, 0.001, 0.002}) {
-    w.set_time(t);
+    motion->advance_to(t);
     for (std::size_t i = 0; i < n; ++i) {
       got.clear();
       const Vec3 c{ch.x[i], ch.y[i], ch.z[i]};
@@ -119,7 +121,7 @@ TEST(MeshDrumWall, CacheStaysExactWhileTheDrumTurnsAndFallsBackWhenItTurnsTooFar
   EXPECT_FALSE(w.needs_rebuild());
   EXPECT_GT(touching, 50u);
   // Turn it by 0.1 rad (30 cm at the shell): the cache is stale, answers stay exact.
-  w.set_time(0.1 / 1.6);
+  motion->advance_to(0.1 / 1.6);
   EXPECT_TRUE(w.needs_rebuild());
   for (std::size_t i = 0; i < n; ++i) {
     got.clear();
@@ -141,8 +143,8 @@ TEST(MeshDrumWall, CacheStaysExactWhileTheDrumTurnsAndFallsBackWhenItTurnsTooFar
 // those whose cache holds a triangle.
 TEST(MeshDrumWall, UnmarkedSpheresCannotTouchTheMeshBeforeTheNextRebuild) {
   const double omega = 1.6;
-  MeshDrumWall w(generate_drum_mesh(DrumParameters{}),
-                 RotatingFrame(OmegaSchedule::constant(omega)), 0);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(omega));
+  MeshDrumWall w(generate_drum_mesh(DrumParameters{}), motion, 0);
   Charge ch = near_shell(1500, 9);
   // Some spheres well inside the charge too (nothing within reach).
   for (int k = 0; k < 300; ++k) {
@@ -153,7 +155,7 @@ TEST(MeshDrumWall, UnmarkedSpheresCannotTouchTheMeshBeforeTheNextRebuild) {
   }
   const std::size_t n = ch.x.size();
   const double skin = 0.02;
-  w.set_time(0.0);
+  motion->advance_to(0.0);
   w.rebuild(n, ch.x.data(), ch.y.data(), ch.z.data(), ch.r.data(), skin);
   std::vector<std::uint8_t> reach(n, 0);
   w.mark_reachable(n, ch.x.data(), ch.y.data(), ch.z.data(), ch.r.data(), skin, reach.data());
@@ -168,10 +170,10 @@ TEST(MeshDrumWall, UnmarkedSpheresCannotTouchTheMeshBeforeTheNextRebuild) {
   double t = 0.0;
   while (!w.needs_rebuild() && t < 1.0) {
     t += 1e-4;
-    w.set_time(t);
+    motion->advance_to(t);
   }
   ASSERT_GT(t, 1e-3);
-  w.set_time(t - 1e-4);  // the last pose before the rebuild is due
+  motion->advance_to(t - 1e-4);  // the last pose before the rebuild is due
   ASSERT_FALSE(w.needs_rebuild());
   std::mt19937 rng(3);
   std::normal_distribution<double> g(0.0, 1.0);
@@ -191,13 +193,13 @@ TEST(MeshDrumWall, UnmarkedSpheresCannotTouchTheMeshBeforeTheNextRebuild) {
 }
 
 TEST(MeshDrumWall, ConcurrentFindContactsEqualsSerial) {
-  MeshDrumWall w(generate_drum_mesh(DrumParameters{}), RotatingFrame(OmegaSchedule::constant(1.5)),
-                 0);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(1.5));
+  MeshDrumWall w(generate_drum_mesh(DrumParameters{}), motion, 0);
   const Charge ch = near_shell(3000, 9);
   const std::size_t n = ch.x.size();
-  w.set_time(0.01);
+  motion->advance_to(0.01);
   w.rebuild(n, ch.x.data(), ch.y.data(), ch.z.data(), ch.r.data(), 0.01);
-  w.set_time(0.012);
+  motion->advance_to(0.012);
   std::vector<std::vector<WallContact>> serial(n), parallel(n);
   for (std::size_t i = 0; i < n; ++i)
     w.find_contacts(i, {ch.x[i], ch.y[i], ch.z[i]}, ch.r[i], serial[i]);
@@ -213,8 +215,8 @@ TEST(MeshDrumWall, ConcurrentFindContactsEqualsSerial) {
 
 TEST(MeshDrumWall, LifterCornerAndFootContacts) {
   // Lifter 0 is centred on the drum's +x axis: top face at x = R − h = 2.85.
-  MeshDrumWall w(generate_drum_mesh(DrumParameters{}), RotatingFrame(OmegaSchedule::constant(0.0)),
-                 0);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(0.0));
+  MeshDrumWall w(generate_drum_mesh(DrumParameters{}), motion, 0);
   std::vector<WallContact> out;
   const double r = 0.05;
   // On the top face centre: one contact, normal −x.

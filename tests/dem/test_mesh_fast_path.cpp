@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <random>
 #include <string>
@@ -343,7 +344,8 @@ TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
   const TriangleMesh mesh = generate_drum_mesh(DrumParameters{});
   MeshDrumWallOptions exact;
   exact.persistence_m = 0.0;
-  MeshDrumWall w(mesh, RotatingFrame(OmegaSchedule::constant(1.5)), 0, exact);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(1.5));
+  MeshDrumWall w(mesh, motion, 0, exact);
   const MeshBvh bvh(mesh);
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -351,7 +353,7 @@ TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
   std::vector<double>&x = spheres.x, &y = spheres.y, &z = spheres.z, &r = spheres.r;
   const std::size_t n = spheres.size();
   const double skin = 0.02;
-  w.set_time(0.0);
+  motion->advance_to(0.0);
   w.rebuild(n, x.data(), y.data(), z.data(), r.data(), skin);
   // The cache holds exactly the BVH's candidates within r + skin + allowance (= skin).
   std::vector<std::uint32_t> cand;
@@ -366,7 +368,7 @@ TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
   std::vector<WallContact> got;
   std::size_t contacts = 0;
   for (double t : {0.0, 0.001, 0.003}) {
-    w.set_time(t);
+    motion->advance_to(t);
     for (std::size_t i = 0; i < n; ++i) {
       got.clear();
       const Vec3 c{x[i], y[i], z[i]};
@@ -390,7 +392,7 @@ TEST(MeshFastPath, TurningDrumWallEqualsTheReferenceInTheWorldFrame) {
   // afresh). The cache must still equal the BVH's candidates, sphere by sphere.
   for (int round = 0; round < 3; ++round) {
     const double t = 0.01 * (round + 1);
-    w.set_time(t);
+    motion->advance_to(t);
     for (std::size_t i = 0; i < n; ++i) {
       const double step = 1.5 * skin * u(rng) * u(rng);
       Vec3 dir{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
@@ -464,14 +466,15 @@ TEST(MeshFastPath, KeptCachesStayCompleteAcrossRebuilds) {
   const double skin = 0.02;  // allowance = skin: one interval moves a centre ≤ 2 skin
   MeshDrumWallOptions options;
   options.persistence_m = 0.5 * skin;
-  MeshDrumWall w(mesh, RotatingFrame(OmegaSchedule::constant(omega)), 0, options);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(omega));
+  MeshDrumWall w(mesh, motion, 0, options);
   const MeshBvh bvh(mesh);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   DrumSpheres spheres = drum_spheres(mesh, 31, rng);
   std::vector<double>&x = spheres.x, &y = spheres.y, &z = spheres.z, &r = spheres.r;
   const std::size_t n = spheres.size();
-  w.set_time(0.0);
+  motion->advance_to(0.0);
   w.rebuild(n, x.data(), y.data(), z.data(), r.data(), skin);
   EXPECT_EQ(w.kept_caches(), 0u);
   const MeshFeatures& f = w.features();
@@ -494,7 +497,7 @@ TEST(MeshFastPath, KeptCachesStayCompleteAcrossRebuilds) {
       y[i] = yr + step * dir.y;
       z[i] += step * dir.z;
     }
-    w.set_time(t);
+    motion->advance_to(t);
     w.rebuild(n, x.data(), y.data(), z.data(), r.data(), skin);
     kept_total += w.kept_caches();
     for (std::size_t i = 0; i < n; ++i) {

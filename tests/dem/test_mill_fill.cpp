@@ -4,9 +4,11 @@
 #include <omp.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "mill_test_util.hpp"
+#include "sagmill/dem/drum/cylinder_wall.hpp"
 #include "sagmill/dem/drum/mesh_drum_wall.hpp"
 #include "sagmill/io/error.hpp"
 
@@ -167,6 +169,38 @@ TEST(MillFill, CallerDrivesTheSpeedStepByStep) {
   // θ = ∫ ω dt of the held-per-step ω: between the exact t²/2 and t²/2 − t·dt.
   EXPECT_LE(m.drum_angle_rad(), 0.5 * t * t + 1e-12);
   EXPECT_GE(m.drum_angle_rad(), 0.5 * t * t - t * dt - 1e-12);
+}
+
+// Every drum wall reads the mill's one DrumMotion (no copy to keep in step): the mesh
+// drum, and the cylinder drum's shell and both end plates. A speed the caller sets between
+// steps is the walls' speed at once, and the first step after it turns the drum at it.
+TEST(MillFill, EveryDrumWallReadsTheMillsMotion) {
+  for (const char* wall : {"mesh", "cylinder"}) {
+    SCOPED_TRACE(wall);
+    MillSpec s = test::small_mill(20);
+    s.wall_type = wall;
+    s.drum.end_walls = true;
+    s.charge.settle_max_time_s = 0.0;
+    s.charge.settle_min_time_s = 0.0;
+    Mill m(s);
+    Simulation& sim = m.simulation();
+    ASSERT_EQ(sim.wall_count(), std::string(wall) == "mesh" ? 1u : 3u);
+    for (std::size_t k = 0; k < sim.wall_count(); ++k) {
+      const Wall& w = sim.wall(k);
+      const DrumMotion* seen = nullptr;
+      if (const auto* mesh = dynamic_cast<const MeshDrumWall*>(&w)) seen = &mesh->motion();
+      if (const auto* shell = dynamic_cast<const CylinderWall*>(&w)) seen = &shell->motion();
+      if (const auto* plate = dynamic_cast<const EndPlate*>(&w)) seen = &plate->motion();
+      EXPECT_EQ(seen, &m.motion()) << "wall " << k;
+    }
+    m.fill();
+    m.set_omega(2.5);
+    EXPECT_EQ(m.motion().omega(), 2.5);
+    EXPECT_TRUE(m.motion().driven());
+    const double theta = m.drum_angle_rad();
+    m.advance(1);
+    EXPECT_EQ(m.drum_angle_rad(), theta + 2.5 * m.time_s());
+  }
 }
 
 TEST(MillFill, FillTwiceOrTurnBeforeFillingIsAnError) {

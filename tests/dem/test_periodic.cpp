@@ -13,6 +13,7 @@
 #include <string>
 
 #include "dem_test_setup.hpp"
+#include "sagmill/dem/drum/cylinder_wall.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
 #include "sagmill/dem/engine/walls.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
@@ -307,9 +308,10 @@ TEST(PeriodicZ, ResumedPeriodicRunIsBitIdenticalToAnUninterruptedOne) {
     s.reorder_every = 2;
     if (is_periodic) s.periodic_z = {true, -0.15, 0.15};
     auto sim = std::make_unique<Simulation>(s, table1(pair(0.5, 0.5, 0.05)));
-    auto cyl = std::make_unique<CylinderWall>(0.5, kLiner);
-    cyl->set_angular_velocity_function([](double t) { return t < 0.02 ? 0.0 : 4.0; });
-    sim->add_wall(std::move(cyl));
+    const auto motion = std::make_shared<DrumMotion>();  // driven by the hook
+    sim->add_wall(std::make_unique<CylinderWall>(0.5, kLiner, motion));
+    sim->set_pre_force_hook(
+        [motion](Simulation&, double t) { motion->set_speed(t < 0.02 ? 0.0 : 4.0); }, false);
     if (particles) add_ore_lattice(*sim, 1.0);
     return sim;
   };

@@ -13,6 +13,7 @@
 #include "dem_test_setup.hpp"
 #include "mesh_test_util.hpp"
 #include "sagmill/analytic/ball_trajectory.hpp"
+#include "sagmill/dem/drum/cylinder_wall.hpp"
 #include "sagmill/dem/drum/drum_mesh.hpp"
 #include "sagmill/dem/drum/mesh_drum_wall.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
@@ -36,7 +37,8 @@ TEST(ValidateDrumEngine, SphereOnManyTrianglesFeelsOneAnalyticPlane) {
   Simulation mesh_sim(s, mat), plane_sim(s, mat);
   const TriangleMesh floor =
       tm::flat_grid(20, 1.0, 5, tm::Rotation::about({0, 0, 1}, 0.0), Vec3{0, 0, 0});
-  mesh_sim.add_wall(std::make_unique<MeshDrumWall>(floor, RotatingFrame(), test::kLiner));
+  mesh_sim.add_wall(
+      std::make_unique<MeshDrumWall>(floor, std::make_shared<DrumMotion>(), test::kLiner));
   plane_sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, test::kLiner));
   const double r = 0.04;
   ParticleSpec p;
@@ -71,13 +73,16 @@ TEST(ValidateDrumEngine, SphereOnManyTrianglesFeelsOneAnalyticPlane) {
   EXPECT_LT(rel(a.position(0), plane_sim.particles().position(0)), 1e-9);
 }
 
-// Releases a sphere at A and returns its centre when it first touches the shell again.
-Vec3 land(std::unique_ptr<Wall> wall, const analytic::BallTrajectory& b, double r, double omega) {
+// Releases a sphere at A and returns its centre when it first touches the shell again; the
+// wall turns with `motion`, which the engine's pre-force hook advances.
+Vec3 land(std::unique_ptr<Wall> wall, const std::shared_ptr<DrumMotion>& motion,
+          const analytic::BallTrajectory& b, double r, double omega) {
   SimulationSettings s;
   s.gravity = {0.0, -9.81, 0.0};
   s.time_step = 2e-5;
   Simulation sim(s, test::table1(test::pair(0.5, 0.5)));
   sim.add_wall(std::move(wall));
+  sim.set_pre_force_hook([motion](Simulation&, double t) { motion->advance_to(t); }, false);
   ParticleSpec p;
   // 1 mm inside the centre's circle so that the release is clear of the polygon shell.
   const double k = (b.radius_m - 1e-3) / b.radius_m;
@@ -104,13 +109,13 @@ TEST(ValidateDrumEngine, ReleasedAtALandsAtBOfEquation5) {
   d.length_m = 0.3;
   d.axial_segments = 1;
   d.lifters.count = 0;
+  const auto mesh_motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(omega));
   const Vec3 mesh_b =
-      land(std::make_unique<MeshDrumWall>(
-               generate_drum_mesh(d), RotatingFrame(OmegaSchedule::constant(omega)), test::kLiner),
-           b, r, omega);
-  auto cyl = std::make_unique<CylinderWall>(R, test::kLiner);
-  cyl->set_angular_velocity(omega);
-  const Vec3 cyl_b = land(std::move(cyl), b, r, omega);
+      land(std::make_unique<MeshDrumWall>(generate_drum_mesh(d), mesh_motion, test::kLiner),
+           mesh_motion, b, r, omega);
+  const auto cyl_motion = std::make_shared<DrumMotion>(OmegaSchedule::constant(omega));
+  const Vec3 cyl_b =
+      land(std::make_unique<CylinderWall>(R, test::kLiner, cyl_motion), cyl_motion, b, r, omega);
   const double e_mesh = std::hypot(mesh_b.x - b.landing_drum.x, mesh_b.y - b.landing_drum.y);
   const double e_cyl = std::hypot(cyl_b.x - b.landing_drum.x, cyl_b.y - b.landing_drum.y);
   std::printf("landing error: mesh %.4f %% of R, cylinder %.4f %% of R (B = %.4f, %.4f)\n",

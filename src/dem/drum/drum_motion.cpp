@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
@@ -86,18 +85,18 @@ double OmegaSchedule::max_abs_omega() const {
   return m;
 }
 
-RotatingFrame::RotatingFrame() : mode_(Mode::driven), schedule_(OmegaSchedule::constant(0.0)) {}
+DrumMotion::DrumMotion() : mode_(Mode::driven), schedule_(OmegaSchedule::constant(0.0)) {}
 
-RotatingFrame::RotatingFrame(OmegaSchedule schedule)
-    : mode_(Mode::prescribed), schedule_(std::move(schedule)) {
-  set_time(0.0);
+DrumMotion::DrumMotion(OmegaSchedule schedule)
+    : mode_(Mode::scheduled), schedule_(std::move(schedule)) {
+  advance_to(0.0);
 }
 
-RotatingFrame RotatingFrame::from_config(const io::ConfigSection& motion) {
+DrumMotion DrumMotion::from_config(const io::ConfigSection& motion) {
   const std::string mode =
       motion.get_string("mode", "constant", {"constant", "ramp", "schedule", "driven"});
   if (mode == "constant") {
-    return RotatingFrame(OmegaSchedule::constant(motion.get_double("omega_rad_s", 0.0)));
+    return DrumMotion(OmegaSchedule::constant(motion.get_double("omega_rad_s", 0.0)));
   }
   if (mode == "ramp") {
     const double w0 = motion.get_double("omega_start_rad_s", 0.0);
@@ -107,7 +106,7 @@ RotatingFrame RotatingFrame::from_config(const io::ConfigSection& motion) {
     if (!(t1 > t0)) {
       throw InputError(motion.where("ramp_end_s") + ": must be greater than ramp_start_s");
     }
-    return RotatingFrame(OmegaSchedule::ramp(w0, w1, t0, t1));
+    return DrumMotion(OmegaSchedule::ramp(w0, w1, t0, t1));
   }
   if (mode == "schedule") {
     auto t = motion.get_double_array("schedule_time_s", {});
@@ -118,23 +117,23 @@ RotatingFrame RotatingFrame::from_config(const io::ConfigSection& motion) {
                        "the same length");
     }
     try {
-      return RotatingFrame(OmegaSchedule::piecewise_linear(std::move(t), std::move(w)));
+      return DrumMotion(OmegaSchedule::piecewise_linear(std::move(t), std::move(w)));
     } catch (const InputError& e) {
       throw InputError(motion.where("schedule_time_s") + ": " + e.what());
     }
   }
-  RotatingFrame frame;
-  frame.set_omega(motion.get_double("omega_rad_s", 0.0));
-  return frame;
+  DrumMotion driven;
+  driven.set_speed(motion.get_double("omega_rad_s", 0.0));
+  return driven;
 }
 
-void RotatingFrame::update_trig() {
+void DrumMotion::update_trig() {
   cos_ = std::cos(theta_);
   sin_ = std::sin(theta_);
 }
 
-void RotatingFrame::set_time(double t) {
-  if (mode_ == Mode::prescribed) {
+void DrumMotion::advance_to(double t) {
+  if (mode_ == Mode::scheduled) {
     t_ = t;
     theta_ = schedule_.angle(t);
     omega_ = schedule_.omega(t);
@@ -149,14 +148,18 @@ void RotatingFrame::set_time(double t) {
   update_trig();
 }
 
-void RotatingFrame::set_omega(double omega_rad_s) {
-  if (mode_ != Mode::driven) {
-    throw std::logic_error("RotatingFrame::set_omega: the drum speed is prescribed by a schedule");
+void DrumMotion::set_speed(double omega_rad_s) {
+  if (!std::isfinite(omega_rad_s)) {
+    throw InputError("drum motion: the speed must be finite, got " + std::to_string(omega_rad_s));
+  }
+  if (mode_ == Mode::scheduled) {  // from here on the drive's: time and angle stay
+    mode_ = Mode::driven;
+    schedule_ = OmegaSchedule::constant(0.0);
   }
   omega_ = omega_rad_s;
 }
 
-void RotatingFrame::set_state(double t, double theta, double omega_rad_s) {
+void DrumMotion::set_state(double t, double theta, double omega_rad_s) {
   t_ = t;
   theta_ = theta;
   omega_ = mode_ == Mode::driven ? omega_rad_s : schedule_.omega(t);

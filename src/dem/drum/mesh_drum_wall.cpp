@@ -36,12 +36,13 @@ void MeshDrumWall::append_by_distance(const std::vector<std::uint32_t>& ids,
   }
 }
 
-MeshDrumWall::MeshDrumWall(TriangleMesh mesh, RotatingFrame motion, int material,
-                           MeshDrumWallOptions options)
+MeshDrumWall::MeshDrumWall(TriangleMesh mesh, std::shared_ptr<const DrumMotion> motion,
+                           int material, MeshDrumWallOptions options)
     : mesh_(std::make_unique<TriangleMesh>(std::move(mesh))),
       motion_(std::move(motion)),
       material_(material),
       options_(options) {
+  if (!motion_) throw InputError("drum wall: no drum motion given");
   if (mesh_->empty()) throw InputError("drum wall: the mesh has no triangles");
   features_ = std::make_unique<MeshFeatures>(*mesh_, options_.coplanar_tolerance_rad,
                                              options_.smooth_angle_rad);
@@ -51,15 +52,12 @@ MeshDrumWall::MeshDrumWall(TriangleMesh mesh, RotatingFrame motion, int material
 
 MeshDrumWall::~MeshDrumWall() = default;
 
-void MeshDrumWall::set_time(double t) {
-  motion_.set_time(t);
-}
-
 void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, const double* z,
                            const double* radius, double skin) {
   skin_ = std::max(skin, 0.0);
   allowance_ = options_.rotation_allowance_m >= 0.0 ? options_.rotation_allowance_m : skin_;
-  theta_at_rebuild_ = motion_.angle();
+  const DrumMotion& motion = *motion_;
+  theta_at_rebuild_ = motion.angle();
   // Drum-frame motion of a centre until the next rebuild, and the slack of a new cache.
   const double bound = skin_ + allowance_;
   const double extra = options_.persistence_m >= 0.0 ? options_.persistence_m : 0.25 * skin_;
@@ -92,7 +90,7 @@ void MeshDrumWall::rebuild(std::size_t n, const double* x, const double* y, cons
     const std::size_t begin = static_cast<std::size_t>(b) * kBlock;
     const std::size_t end = std::min(n, begin + kBlock);
     for (std::size_t i = begin; i < end; ++i) {
-      const Vec3 c = motion_.to_drum({x[i], y[i], z[i]});
+      const Vec3 c = motion.to_drum({x[i], y[i], z[i]});
       max_rho = std::max(max_rho, std::hypot(c.x, c.y));
       const std::size_t first = ids.size();
       if (i < old_n && radius[i] + norm(c - centre0_[i]) + bound <= reach_[i]) {
@@ -173,7 +171,8 @@ void MeshDrumWall::reorder(const std::vector<std::uint32_t>& order) {
 
 void MeshDrumWall::find_contacts(std::size_t i, const Vec3& centre, double radius,
                                  std::vector<WallContact>& out) const {
-  const Vec3 c = motion_.to_drum(centre);
+  const DrumMotion& motion = *motion_;
+  const Vec3 c = motion.to_drum(centre);
   const std::size_t first = out.size();
   const double moved = i < centre0_.size() ? norm(c - centre0_[i]) : 0.0;
   if (i < centre0_.size() && radius + moved <= reach_[i]) {
@@ -202,10 +201,10 @@ void MeshDrumWall::find_contacts(std::size_t i, const Vec3& centre, double radiu
   }
   for (std::size_t k = first; k < out.size(); ++k) {
     WallContact& w = out[k];
-    w.point = motion_.to_world(w.point);
-    w.normal = motion_.to_world(w.normal);
-    w.wall_velocity = motion_.wall_velocity(w.point);
-    w.wall_angular_velocity = {0.0, 0.0, motion_.omega()};
+    w.point = motion.to_world(w.point);
+    w.normal = motion.to_world(w.normal);
+    w.wall_velocity = motion.wall_velocity(w.point);
+    w.wall_angular_velocity = motion.angular_velocity();
   }
 }
 
@@ -234,7 +233,7 @@ bool MeshDrumWall::needs_rebuild() const {
   if (centre0_.empty()) return false;
   // A sphere may sit skin/2 further out than any cached centre by now: |Δθ| times that
   // radius bounds how far the rotation alone moved it in the drum frame.
-  return std::abs(motion_.angle() - theta_at_rebuild_) * (max_rho_ + 0.5 * skin_) >
+  return std::abs(motion_->angle() - theta_at_rebuild_) * (max_rho_ + 0.5 * skin_) >
          0.5 * skin_ + allowance_;
 }
 
@@ -242,10 +241,12 @@ bool MeshDrumWall::needs_rebuild() const {
 
 std::string MeshDrumWall::save_state() const {
   detail::ByteWriter w;
-  w.scalar(static_cast<std::uint8_t>(motion_.mode() == RotatingFrame::Mode::driven));
-  w.scalar(motion_.time());
-  w.scalar(motion_.angle());
-  w.scalar(motion_.omega());
+  // The pose as the wall's own frame held it before the DrumMotion: "driven" (set from
+  // outside, as now always), the engine time, θ, ω.
+  w.scalar(static_cast<std::uint8_t>(1));
+  w.scalar(pose_time_);
+  w.scalar(motion_->angle());
+  w.scalar(motion_->omega());
   w.array(offset_);
   w.array(ids_);
   w.array(centre0_);
@@ -260,14 +261,12 @@ std::string MeshDrumWall::save_state() const {
 
 void MeshDrumWall::restore_state(const std::string& bytes) {
   detail::ByteReader r(bytes, "the drum mesh wall");
-  const bool driven = r.scalar<std::uint8_t>() != 0;
-  if (driven != (motion_.mode() == RotatingFrame::Mode::driven)) {
-    throw InputError("checkpoint: the drum's motion mode differs from the configured one");
-  }
-  const double t = r.scalar<double>();
-  const double theta = r.scalar<double>();
-  const double omega = r.scalar<double>();
-  motion_.set_state(t, theta, omega);
+  // The pose: the motion's owner restores the motion (a file of an earlier build may say
+  // "scheduled", 0, for a wall that followed its own schedule).
+  (void)r.scalar<std::uint8_t>();
+  pose_time_ = r.scalar<double>();
+  (void)r.scalar<double>();  // θ
+  (void)r.scalar<double>();  // ω
   r.array(offset_);
   r.array(ids_);
   r.array(centre0_);

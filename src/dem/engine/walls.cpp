@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dem/engine/state_bytes.hpp"
 #include "sagmill/io/error.hpp"
 
 namespace sagmill::dem {
@@ -68,59 +67,6 @@ void BoxWall::mark_reachable(std::size_t n, const double* x, const double* y, co
         {x[i] - lo_.x, hi_.x - x[i], y[i] - lo_.y, hi_.y - y[i], z[i] - lo_.z, hi_.z - z[i]});
     if (nearest < m) reach[i] = 1;
   }
-}
-
-CylinderWall::CylinderWall(double radius, int material, double z_min, double z_max)
-    : radius_(radius), material_(material), z_min_(z_min), z_max_(z_max) {
-  if (!(radius > 0.0) || !std::isfinite(radius)) {
-    throw InputError("cylinder wall: the radius must be positive and finite");
-  }
-  if (!(z_max > z_min)) throw InputError("cylinder wall: z_max must exceed z_min");
-}
-
-void CylinderWall::set_time(double t) {
-  if (omega_of_t_) omega_ = omega_of_t_(t);
-}
-
-void CylinderWall::find_contacts(std::size_t, const Vec3& c, double r,
-                                 std::vector<WallContact>& out) const {
-  if (c.z < z_min_ || c.z > z_max_) return;
-  const double rho2 = c.x * c.x + c.y * c.y;
-  const double reach = radius_ - r;  // the centre may go this far from the axis freely
-  if (reach > 0.0 && rho2 <= reach * reach) return;
-  const double rho = std::sqrt(rho2);
-  if (rho == 0.0) return;  // on the axis of a shell no wider than the sphere: no direction
-  const double overlap = r + rho - radius_;
-  if (overlap <= 0.0) return;
-  const Vec3 radial{c.x / rho, c.y / rho, 0.0};
-  const Vec3 point{radial.x * radius_, radial.y * radius_, c.z};
-  out.push_back({point, -radial, overlap, Vec3{-omega_ * point.y, omega_ * point.x, 0.0},
-                 Vec3{0.0, 0.0, omega_}, 0});
-}
-
-// The shell is symmetric about its axis, so turning it never brings it nearer a sphere.
-void CylinderWall::mark_reachable(std::size_t n, const double* x, const double* y, const double* z,
-                                  const double* radius, double skin, std::uint8_t* reach) const {
-  for (std::size_t i = 0; i < n; ++i) {
-    if (z[i] < z_min_ - skin || z[i] > z_max_ + skin) continue;
-    const double inner = radius_ - radius[i] - skin;
-    if (inner > 0.0 && x[i] * x[i] + y[i] * y[i] <= inner * inner) continue;
-    reach[i] = 1;
-  }
-}
-
-// --- checkpoint ----------------------------------------------------------------
-
-std::string CylinderWall::save_state() const {
-  detail::ByteWriter w;
-  w.scalar(omega_);
-  return w.str();
-}
-
-void CylinderWall::restore_state(const std::string& bytes) {
-  detail::ByteReader r(bytes, "a cylinder wall");
-  omega_ = r.scalar<double>();
-  r.finish();
 }
 
 }  // namespace sagmill::dem

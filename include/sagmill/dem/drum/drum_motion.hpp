@@ -1,6 +1,9 @@
 #pragma once
-// Rotation of the drum about the z axis (through the origin). ω > 0 turns the drum
-// counter-clockwise seen from +z. The drum frame is the world frame turned by θ(t):
+// The drum's rotation about the z axis (through the origin). One DrumMotion per drum: the
+// owner turning the drum (the Mill) advances it, and every wall of the drum (CylinderWall,
+// EndPlate, MeshDrumWall) holds it as std::shared_ptr<const DrumMotion> and only reads it.
+// ω > 0 turns the drum counter-clockwise seen from +z. The drum frame is the world frame
+// turned by θ(t):
 //   r_world = Rz(θ) r_drum,   r_drum = Rz(−θ) r_world,
 // and a point fixed to the drum moves with v = ω ẑ × r = ω (−y, x, 0).
 #include <string>
@@ -37,37 +40,51 @@ class OmegaSchedule {
   std::vector<double> theta_;  // θ at each t_k
 };
 
-class RotatingFrame {
+/// The drum's time, angle θ and speed ω, in one of two modes:
+///  * scheduled: ω(t) and θ(t) of an OmegaSchedule;
+///  * driven: a drive (a speed controller, a co-simulated motor) sets ω with set_speed();
+///    it holds until the next set_speed(), and θ advances by ω·Δt.
+/// advance_to() is the one place where either mode moves the drum: its owner calls it once
+/// per step before the forces (the Mill from the engine's pre-force hook); a drive then
+/// sets the speed for the next step. Copyable: assigning a new DrumMotion to the owner's
+/// object re-configures the drum under the walls that read it.
+class DrumMotion {
  public:
-  enum class Mode { prescribed, driven };
+  enum class Mode { scheduled, driven };
 
-  /// Driven by a caller (e.g. a speed controller): ω is set with set_omega() and held
-  /// until the next set_time(); θ advances by ω·Δt.
-  RotatingFrame();
-  explicit RotatingFrame(OmegaSchedule schedule);
+  /// Driven, at rest: ω = 0 until set_speed().
+  DrumMotion();
+  /// Scheduled, at t = 0.
+  explicit DrumMotion(OmegaSchedule schedule);
 
   /// Reads [drum.motion]: mode = "constant" (omega_rad_s), "ramp" (omega_start_rad_s,
   /// omega_rad_s, ramp_start_s, ramp_end_s), "schedule" (schedule_time_s,
   /// schedule_omega_rad_s arrays) or "driven" (omega_rad_s = initial ω).
-  static RotatingFrame from_config(const io::ConfigSection& motion);
+  static DrumMotion from_config(const io::ConfigSection& motion);
 
   Mode mode() const { return mode_; }
-  /// Moves the frame to time t. Driven mode: t must not go backwards (InputError).
-  void set_time(double t);
-  /// Driven mode only (std::logic_error otherwise): ω from now on.
-  void set_omega(double omega_rad_s);
-  /// Restores a state (checkpoints): time, angle and, in driven mode, ω.
+  bool driven() const { return mode_ == Mode::driven; }
+  /// Moves the drum to time t. Scheduled: θ(t) and ω(t) of the schedule. Driven: θ
+  /// advances by ω·(t − time()) with the ω set last; t must not go backwards (InputError).
+  void advance_to(double t);
+  /// The drive's speed from now on (InputError unless finite). A scheduled motion becomes
+  /// driven at its present time and angle (its schedule is dropped).
+  void set_speed(double omega_rad_s);
+  /// Restores a state (checkpoints): time, angle and, when driven, ω (scheduled: ω(t)).
   void set_state(double t, double theta, double omega_rad_s);
 
   double time() const { return t_; }
   double angle() const { return theta_; }
   double omega() const { return omega_; }
+  /// The schedule (scheduled mode; ω = 0 when driven).
   const OmegaSchedule& schedule() const { return schedule_; }
 
   Vec3 to_drum(const Vec3& world) const { return rotate(world, cos_, -sin_); }
   Vec3 to_world(const Vec3& drum) const { return rotate(drum, cos_, sin_); }
   /// Velocity of the drum surface at a world point: ω ẑ × r.
   Vec3 wall_velocity(const Vec3& world) const { return {-omega_ * world.y, omega_ * world.x, 0.0}; }
+  /// The drum's angular velocity ω ẑ.
+  Vec3 angular_velocity() const { return {0.0, 0.0, omega_}; }
 
  private:
   static Vec3 rotate(const Vec3& p, double c, double s) {

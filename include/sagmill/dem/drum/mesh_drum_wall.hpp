@@ -2,8 +2,9 @@
 // The rotating drum mesh as an engine wall (sagmill::dem::Wall).
 //
 // The mesh, its BVH and its features live in the drum's own frame and never change; the
-// drum turns by θ(t) (RotatingFrame). Per step: set_time(t) updates θ and ω.
-// At a neighbour-list rebuild (using the pose of the last set_time) the wall makes sure that
+// drum turns by θ(t) of the drum's DrumMotion, which the wall reads (it never advances it:
+// the motion's owner does, before the engine poses the walls).
+// At a neighbour-list rebuild (using the motion's present pose) the wall makes sure that
 // every sphere i has a cache: the triangles within reach_i of a centre c0_i (drum frame).
 // find_contacts(i, c, r) maps c to the drum frame (c_d) and uses the cache while
 //     r + |c_d − c0_i| ≤ reach_i,
@@ -27,6 +28,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "sagmill/dem/drum/drum_motion.hpp"
@@ -56,27 +58,30 @@ struct MeshDrumWallOptions {
 
 class MeshDrumWall : public Wall {
  public:
-  MeshDrumWall(TriangleMesh mesh, RotatingFrame motion, int material,
+  /// `motion`: the drum's rotation (InputError when null), read at every call.
+  MeshDrumWall(TriangleMesh mesh, std::shared_ptr<const DrumMotion> motion, int material,
                MeshDrumWallOptions options = {});
   ~MeshDrumWall() override;
 
   int material() const override { return material_; }
-  void set_time(double t) override;
+  /// Notes the engine time of the pose (for the checkpoint); the pose is the motion's.
+  void set_time(double t) override { pose_time_ = t; }
   void rebuild(std::size_t n, const double* x, const double* y, const double* z,
                const double* radius, double skin) override;
   void find_contacts(std::size_t i, const Vec3& centre, double radius,
                      std::vector<WallContact>& out) const override;
-  /// Pose and candidate cache (checkpoints; defined in simulation_checkpoint.cpp; the
-  /// distances to the nearest cached triangles are recomputed from the cache).
+  /// Pose and candidate cache (checkpoints; the distances to the nearest cached triangles
+  /// are recomputed from the cache). The pose is written as before the DrumMotion (mode
+  /// "driven", the engine time of the last set_time, θ and ω of the motion) and only read
+  /// back: the motion's owner restores the motion.
   std::string save_state() const override;
   void restore_state(const std::string& bytes) override;
 
   const TriangleMesh& mesh() const { return *mesh_; }
   const MeshFeatures& features() const { return *features_; }
   const MeshBvh& bvh() const { return *bvh_; }
-  /// The drum's rotation; in driven mode a controller calls motion().set_omega().
-  RotatingFrame& motion() { return motion_; }
-  const RotatingFrame& motion() const { return motion_; }
+  /// The drum's rotation (its owner advances it and sets a driven speed).
+  const DrumMotion& motion() const { return *motion_; }
 
   /// Cached candidate ids of sphere i (drum frame) since the last rebuild, ascending.
   std::vector<std::uint32_t> cached_candidates(std::size_t i) const;
@@ -100,7 +105,8 @@ class MeshDrumWall : public Wall {
   std::unique_ptr<TriangleMesh> mesh_;  // stable address for features_
   std::unique_ptr<MeshFeatures> features_;
   std::unique_ptr<MeshBvh> bvh_;
-  RotatingFrame motion_;
+  std::shared_ptr<const DrumMotion> motion_;
+  double pose_time_ = 0.0;  // engine time of the last set_time (checkpoint only)
   int material_;
   MeshDrumWallOptions options_;
 

@@ -17,6 +17,7 @@
 // there is no rolling resistance (it misses the rolling couples' work; docs/drum.md §9).
 // A slice (spec.slice) simulates [0, ℓ] of the drum with the full drum's fill; every figure
 // is then of the slice (× full_drum_factor() for the full-drum equivalent; §11).
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -39,7 +40,6 @@ class CheckpointFile;
 namespace sagmill::dem {
 
 class MeshDrumWall;
-class CylinderWall;
 
 /// SimulationSettings with the mill's defaults (skin_fraction = 0.5).
 inline SimulationSettings mill_simulation_defaults() {
@@ -72,6 +72,11 @@ struct ChargeSpec {
   double settle_max_time_s = 30.0;
   /// Minimum settling time before the energy test applies (s).
   double settle_min_time_s = 0.2;
+
+  /// The largest diameter of the charge (m): of the ore or the balls, whichever there are.
+  double largest_diameter_m() const {
+    return std::max(ore_count > 0 ? ore_diameter_m : 0.0, ball_count > 0 ? ball_diameter_m : 0.0);
+  }
 };
 
 struct MillSpec {
@@ -119,7 +124,7 @@ struct MillSpec {
 /// [charge] (ore_count, ore_size_mm, ball_count, ball_size_mm, fill, seed, ore_material,
 /// ball_material, packing_gap, packing_jitter, factory_rate_per_s, factory_height_m,
 /// factory_speed_m_s, settle_ke_j_per_kg, settle_max_s, settle_min_s), [speed]
-/// (RotatingFrame keys: mode, omega_rad_s, ramp/schedule keys), [simulation]
+/// (DrumMotion::from_config keys: mode, omega_rad_s, ramp/schedule keys), [simulation]
 /// (read_simulation_settings) and [slice] (enabled, length_m, periodic; [drum] and [charge]
 /// stay those of the full drum). Every value is range-checked; the caller runs
 /// reject_unknown_keys().
@@ -213,13 +218,17 @@ class Mill {
   /// Runs `duration_s` and appends a sample every `sample_every_s` (≥ one step) to history().
   void rotate(double duration_s, double sample_every_s);
 
-  /// Caller-driven speed from now on (switches a prescribed drum to driven mode).
+  /// Caller-driven speed from now on (DrumMotion::set_speed: switches a scheduled drum to
+  /// driven mode; InputError unless finite).
   void set_omega(double omega_rad_s);
   /// Called at every step before forces, with the mill time since the start of rotation:
   /// the place for a controller to call set_omega().
   /// The hook may read the particles (the engine then stores their state every step).
   void set_control_hook(std::function<void(Mill&, double t)> hook);
 
+  /// The drum's rotation: the one DrumMotion every drum wall reads. The mill advances it
+  /// once per step, from the engine's pre-force hook, before the control hook runs.
+  const DrumMotion& motion() const { return *motion_; }
   double omega() const;
   double drum_angle_rad() const;
   /// Time since the start of rotation (s).
@@ -258,15 +267,21 @@ class Mill {
   std::size_t wall_queries() const { return queries_total_; }
   std::size_t stale_rebuilds() const { return stale_rebuilds_; }
 
-  /// Checkpoints (defined in simulation_checkpoint.cpp): the engine state plus the mill's
-  /// own (drum frame, rotation start, fill report, counters) as sections "sim.*" and
+  /// Checkpoints (defined in mill_checkpoint.cpp): the engine state plus the mill's own
+  /// (drum motion, rotation start, fill report, counters) as sections "sim.*" and
   /// "mill.*". restore_state() goes into a Mill built from the same spec, not filled.
   void save_state(io::CheckpointFile& file) const;
   void restore_state(const io::CheckpointFile& file);
 
  private:
+  // mill.cpp: the drum walls, the hook, the start of rotation.
+  void add_mesh_wall();
+  void add_cylinder_walls();
+  void init_fill_report();
   void register_hook();
   void hook(double engine_time);
+  void start_rotation();
+  // mill_fill.cpp
   void fill_packing();
   void fill_factory();
   void settle(double t_start);
@@ -276,12 +291,11 @@ class Mill {
   MillSpec spec_;
   DrumParameters drum_;  // simulated_drum(spec_)
   ChargeSpec charge_;    // simulated_charge(spec_)
+  // The drum's rotation: advanced here (hook), read by the drum walls (which share it).
+  std::shared_ptr<DrumMotion> motion_;
   std::unique_ptr<Simulation> sim_;
-  MeshDrumWall* mesh_wall_ = nullptr;
-  CylinderWall* cylinder_wall_ = nullptr;
-  std::size_t wall_index_ = 0;
-  double plate_omega_ = 0.0;  // ω of the cylinder's end plates
-  RotatingFrame frame_;
+  MeshDrumWall* mesh_wall_ = nullptr;  // (null for the cylinder)
+  std::size_t wall_index_ = 0;         // the first drum wall; the rest follow it
   bool rotating_ = false;
   bool filled_ = false;
   double t0_ = 0.0;  // engine time at the start of rotation
