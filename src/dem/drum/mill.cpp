@@ -179,7 +179,8 @@ void Mill::hook(double engine_time) {
     motion_->advance_to(t);            // θ advances with the ω held over the last step
     if (control_) control_(*this, t);  // then the caller may pick ω for the next one
   }
-  if (mesh_wall_ != nullptr) {  // the walls read motion_ themselves; the mesh cache's counters
+  // The walls read motion_ themselves; what is left is the mesh cache's bookkeeping.
+  if (mesh_wall_ != nullptr) {
     const std::size_t n = sim_->particles().size();
     const std::size_t stale = mesh_wall_->stale_queries();
     stale_total_ += stale >= stale_seen_ ? stale - stale_seen_ : stale;
