@@ -161,7 +161,7 @@ NeighborList::Grid NeighborList::make_grid(const ParticleData& p, double skin) c
   double cell = 2.0 * rmax + skin;
   const double period = pz.period();
   if (pz.enabled) {
-    if (!(period >= 3.0 * cell)) {
+    if (!periodic_period_fits(period, 2.0 * rmax, skin)) {
       throw InputError("neighbour list: the periodic z period " + std::to_string(period) +
                        " m holds fewer than 3 cells of 2 r_max + skin = " + std::to_string(cell) +
                        " m");

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "dem/engine/simulation_impl.hpp"
+#include "sagmill/dem/engine/skin.hpp"
 #include "sagmill/dem/engine/time_step.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
@@ -123,14 +124,14 @@ void Simulation::Impl::initialize() {
                        " s or set force_time_step");
     }
   }
-  skin_ = settings_.skin > 0.0 ? settings_.skin : settings_.skin_fraction * 2.0 * rmax;
+  skin_ = effective_skin(settings_, 2.0 * rmax);
   if (settings_.periodic_z.enabled) {
     const double cell = 2.0 * rmax + skin_, period = settings_.periodic_z.period();
-    check_setting(period >= 3.0 * cell,
+    check_setting(periodic_period_fits(period, 2.0 * rmax, skin_),
                   "periodic_z: the period hi - lo = " + fmt(period) +
                       " m must hold at least 3 neighbour-grid cells of 2 r_max + skin = " +
                       fmt(cell) + " m (r_max " + fmt(rmax) + " m, skin " + fmt(skin_) +
-                      " m), i.e. be >= " + fmt(3.0 * cell) + " m");
+                      " m), i.e. be >= " + fmt(periodic_min_period(2.0 * rmax, skin_)) + " m");
   }
   nl_.set_periodic_z(settings_.periodic_z);
   // Particles appended since the last build keep no wall history yet.
