@@ -142,7 +142,8 @@ class PairKernel : public ::testing::Test {
           c[1].shear,
           c[0].roll,
           c[1].roll};
-      const ContactForcesOf<v2d> got = contact_law<kRolling>(coef, kin, dt);
+      detail::V3 shear, roll;
+      const ContactForcesOf<v2d> got = contact_law<kRolling>(coef, kin, dt, shear, roll);
       for (int l = 0; l < 2; ++l) {
         expect_same(detail::lane(got.force, l), want[l].force, "force", trial);
         expect_same(detail::lane(got.tangential, l), want[l].tangential, "tangential", trial);
@@ -150,11 +151,11 @@ class PairKernel : public ::testing::Test {
         if constexpr (kRolling != RollingKind::none) {
           expect_same(detail::lane(got.rolling, l), want[l].rolling, "rolling torque", trial);
         }
-        expect_same(detail::lane(got.shear, l),
+        expect_same(detail::lane(shear, l),
                     Vec3{want_shear[l][0], want_shear[l][1], want_shear[l][2]}, "shear spring",
                     trial);
         if constexpr (kRolling == RollingKind::epsd) {
-          expect_same(detail::lane(got.roll, l),
+          expect_same(detail::lane(roll, l),
                       Vec3{want_roll[l][0], want_roll[l][1], want_roll[l][2]}, "rolling spring",
                       trial);
         }

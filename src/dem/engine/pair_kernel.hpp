@@ -198,8 +198,9 @@ template <RollingKind kRolling, class Pos, class Dyn>
         table[static_cast<std::size_t>(mat[ia]) * nm + static_cast<std::size_t>(mat[ja])];
     const PairCoefficients& cb =
         table[static_cast<std::size_t>(mat[ib]) * nm + static_cast<std::size_t>(mat[jb])];
+    V3 sh, rl;
     const ContactForcesOf<v2d> c =
-        contact_law<kRolling>(CoefficientAccess<TwoPairs>{{ca, cb}}, k, dt);
+        contact_law<kRolling>(CoefficientAccess<TwoPairs>{{ca, cb}}, k, dt, sh, rl);
     const V3 nt = cross(k.n(), c.tangential);
     const V3 ti = c.rolling - nt * ci;
     const V3 tj = -(c.rolling + nt * cj);
@@ -221,8 +222,8 @@ template <RollingKind kRolling, class Pos, class Dyn>
         store_lane(fj, l, react.f);
         store_lane(tj, l, react.t);
       }
-      store_lane(c.shear, l, shear[sl].v);
-      if constexpr (kRolling == RollingKind::epsd) store_lane(c.roll, l, roll[sl].v);
+      store_lane(sh, l, shear[sl].v);
+      if constexpr (kRolling == RollingKind::epsd) store_lane(rl, l, roll[sl].v);
     };
     finish(std::integral_constant<int, 0>{});
     if (n_lanes == 2) finish(std::integral_constant<int, 1>{});

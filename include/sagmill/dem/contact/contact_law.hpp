@@ -3,6 +3,8 @@
 // tangential, rolling) for any lane type T (lane_ops.hpp): the walls evaluate it for one
 // contact in double, the sphere pairs for two contacts at once (src/dem/engine/pair_kernel.hpp),
 // so the two agree bit for bit by construction.
+#include <type_traits>
+
 #include "sagmill/dem/contact/damping_restitution.hpp"
 #include "sagmill/dem/contact/lane_ops.hpp"
 #include "sagmill/dem/contact/normal_hertz.hpp"
@@ -44,8 +46,6 @@ struct ContactForcesOf {
   LaneVec<T> force;       ///< total force on i
   LaneVec<T> tangential;  ///< its tangential part (acts at the contact point)
   LaneVec<T> rolling;     ///< rolling-resistance torque on i (j gets the opposite)
-  LaneVec<T> shear;       ///< the advanced tangential spring (the stored one where μ_s = 0)
-  LaneVec<T> roll;        ///< the advanced EPSD rolling spring
   T vn{};                 ///< normal approach speed (v_i - v_j)·n
 };
 using ContactForces = ContactForcesOf<double>;
@@ -92,15 +92,17 @@ struct OneContact {
   Vec3 roll() const { return {stored_roll[0], stored_roll[1], stored_roll[2]}; }
 };
 
-/// The law for the contacts `k` (`K::Lane` per value) with pair constants `c`: forces,
-/// torque and the springs advanced by dt (dt = 0 evaluates without advancing them, as for
-/// the forces at t = 0).
-template <RollingKind kRolling, class Coefficients, class Contact>
+/// The law for the contacts `k` (`Contact::Lane` per value) with pair constants `c`: forces
+/// and torque, and in `shear` and (EPSD) `roll` the stored springs `k.shear()`, `k.roll()`
+/// advanced by dt (dt = 0 evaluates without advancing them, as for the forces at t = 0).
+/// The stored springs are read where the law uses them, the advanced ones stored by the
+/// caller (the pair pass: per lane, after the force sums).
+template <RollingKind kRolling, class Coefficients, class Contact, class V>
 [[gnu::always_inline]] inline ContactForcesOf<typename Contact::Lane> contact_law(
-    const Coefficients& c, const Contact& k, double dt) {
+    const Coefficients& c, const Contact& k, double dt, V& shear, V& roll) {
   using T = typename Contact::Lane;
   using L = Lanes<T>;
-  using V = LaneVec<T>;
+  static_assert(std::is_same_v<V, LaneVec<T>>);
   const T root = HertzNormal::root(k.r_eff(), k.overlap());
   const T fn_el = HertzNormal::force(c.e_star(), root, k.overlap());
   const T vn = dot(k.v_rel(), k.n());
@@ -109,51 +111,55 @@ template <RollingKind kRolling, class Coefficients, class Contact>
   // No tensile cut-off: the attractive tail near separation is what makes the recovered
   // restitution equal e exactly.
   const T fn = fn_el - gamma_n * vn;
-  ContactForcesOf<T> out{};
-  out.vn = vn;
-  out.force = k.n() * fn;
+  // Built from locals and returned at one point: a result assembled member by member along
+  // several paths stayed in memory, and GCC then vectorised the walls' double instantiation
+  // across x, y, z, which cost 6 % of wall_forces (measured with callgrind).
+  V force = k.n() * fn;
+  V tangential{};
+  V rolling{};
 
+  if constexpr (kRolling != RollingKind::epsd) (void)roll;
   if constexpr (kRolling != RollingKind::none) {
     const V omega_rel = k.omega_rel();
     const V w = omega_rel - k.n() * dot(omega_rel, k.n());
     if constexpr (kRolling == RollingKind::cdt) {
-      out.rolling = ConstantTorqueRolling::torque(w, c.mu_r(), k.r_eff(), fn_el);
+      rolling = ConstantTorqueRolling::torque(w, c.mu_r(), k.r_eff(), fn_el);
     } else {
       V spring = k.roll();
       MindlinTangential::rotate_into_plane(spring, k.n());
       const T kr = EpsdRolling::stiffness(HertzNormal::secant_stiffness(c.e_star(), root), c.mu_r(),
                                           k.r_eff());
-      out.rolling = EpsdRolling::torque(spring, w, L::splat(dt), kr, c.mu_r() * k.r_eff() * fn_el,
-                                        c.eta_r(), k.i_roll());
-      out.roll = spring;
+      rolling = EpsdRolling::torque(spring, w, L::splat(dt), kr, c.mu_r() * k.r_eff() * fn_el,
+                                    c.eta_r(), k.i_roll());
+      roll = spring;
     }
   }
 
   // Only where μ_s > 0 (tangential model on); one branch for all lanes, as pairs without
   // friction are rare.
   const auto sliding_law = c.mu_s() > T{};
-  if (!L::any(sliding_law)) {
-    out.shear = k.shear();
-    return out;
-  }
-  const V v_c = k.v_rel() - cross(k.arm_omega(), k.n());
-  const V v_t = v_c - k.n() * dot(v_c, k.n());
-  const V stored = k.shear();
-  V spring = stored;
-  MindlinTangential::rotate_into_plane(spring, k.n());
-  const T kt = MindlinTangential::stiffness(c.g_star(), root);
-  const V ft = MindlinTangential::force(spring, v_t, L::splat(dt), kt,
-                                        gamma_n * c.tangent_damp_ratio(), c.mu_s(), L::abs(fn));
-  if (L::all(sliding_law)) {
-    out.tangential = ft;
-    out.force = out.force + ft;
-    out.shear = spring;
+  if (L::any(sliding_law)) {
+    const V v_c = k.v_rel() - cross(k.arm_omega(), k.n());
+    const V v_t = v_c - k.n() * dot(v_c, k.n());
+    const V stored = k.shear();
+    V spring = stored;
+    MindlinTangential::rotate_into_plane(spring, k.n());
+    const T kt = MindlinTangential::stiffness(c.g_star(), root);
+    const V ft = MindlinTangential::force(spring, v_t, L::splat(dt), kt,
+                                          gamma_n * c.tangent_damp_ratio(), c.mu_s(), L::abs(fn));
+    if (L::all(sliding_law)) {
+      tangential = ft;
+      force = force + ft;
+      shear = spring;
+    } else {
+      tangential = L::select(sliding_law, ft, V{});
+      force = L::select(sliding_law, force + ft, force);
+      shear = L::select(sliding_law, spring, stored);
+    }
   } else {
-    out.tangential = L::select(sliding_law, ft, V{});
-    out.force = L::select(sliding_law, out.force + ft, out.force);
-    out.shear = L::select(sliding_law, spring, stored);
+    shear = k.shear();
   }
-  return out;
+  return {force, tangential, rolling, vn};
 }
 
 /// The law for one contact whose springs (3 doubles each; `roll` for EPSD only) are
@@ -161,12 +167,11 @@ template <RollingKind kRolling, class Coefficients, class Contact>
 template <RollingKind kRolling>
 inline ContactForces evaluate_contact(const PairCoefficients& c, const ContactKinematics& k,
                                       double dt, double* shear, double* roll) {
-  const ContactForces out =
-      contact_law<kRolling>(CoefficientAccess<OnePair>{{c}}, OneContact{k, shear, roll}, dt);
-  shear[0] = out.shear.x, shear[1] = out.shear.y, shear[2] = out.shear.z;
-  if constexpr (kRolling == RollingKind::epsd) {
-    roll[0] = out.roll.x, roll[1] = out.roll.y, roll[2] = out.roll.z;
-  }
+  Vec3 sh, rl;
+  const ContactForces out = contact_law<kRolling>(CoefficientAccess<OnePair>{{c}},
+                                                  OneContact{k, shear, roll}, dt, sh, rl);
+  shear[0] = sh.x, shear[1] = sh.y, shear[2] = sh.z;
+  if constexpr (kRolling == RollingKind::epsd) roll[0] = rl.x, roll[1] = rl.y, roll[2] = rl.z;
   return out;
 }
 

@@ -32,7 +32,11 @@ struct Lanes<double> {
   static double abs(double a) { return std::fabs(a); }
   static bool any(bool m) { return m; }
   static bool all(bool m) { return m; }
-  static Vec3 select(bool m, const Vec3& a, const Vec3& b) { return m ? a : b; }
+  // Component by component, not `m ? a : b`: that picks a reference, and the vector it
+  // points to can then no longer live in registers.
+  static Vec3 select(bool m, const Vec3& a, const Vec3& b) {
+    return {m ? a.x : b.x, m ? a.y : b.y, m ? a.z : b.z};
+  }
 };
 
 /// The 3-vector of lane type T.

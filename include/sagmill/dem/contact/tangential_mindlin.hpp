@@ -26,13 +26,18 @@ struct MindlinTangential {
     using T = LaneOf<V>;
     using L = Lanes<T>;
     const T len2 = norm2(spring);
+    const auto empty = len2 == T{};
+    // For double this is the plain early return; without it the walls' loop took 4 % more
+    // instructions (callgrind, drum).
+    if (L::all(empty)) return;
     const V in_plane = spring - n * dot(spring, n);
     const T proj2 = norm2(in_plane);
+    const auto in_plane_left = proj2 > T{};
     const V rotated = in_plane * L::sqrt(len2 / proj2);
-    if (L::all(len2 != T{}) && L::all(proj2 > T{})) {  // (one mask each: their & is slow)
+    if (!L::any(empty) && L::all(in_plane_left)) {  // (one mask each: their & is slow)
       spring = rotated;
     } else {
-      spring = L::select(len2 == T{}, spring, L::select(proj2 > T{}, rotated, in_plane));
+      spring = L::select(empty, spring, L::select(in_plane_left, rotated, in_plane));
     }
   }
 
