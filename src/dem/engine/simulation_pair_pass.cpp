@@ -53,7 +53,7 @@ void Simulation::Impl::pair_forces(double dt, double kick, bool drift, bool lazy
 }
 
 // The chunk's slots, into the block's force sums at `sum_base`; returns the touching pairs.
-// (About 120 lines: the slot loop is one piece, its state — slot, owner, the owner's packed
+// (About 110 lines: the slot loop is one piece, its state — slot, owner, the owner's packed
 // copy, the touch list — lives in registers across the two alternating passes, and a call
 // out of it would spill them.)
 template <RollingKind kRolling>
