@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app_common.hpp"
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/dem/drum/mesh_io.hpp"
 #include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/dem/measure/mill_run.hpp"
@@ -42,6 +43,7 @@ namespace {
 
 namespace dem = sagmill::dem;
 namespace io = sagmill::io;
+namespace analytic = sagmill::analytic;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 constexpr const char* kTool = "sag_dem";
@@ -109,7 +111,8 @@ Setup load_setup(const std::string& source, const std::string& text, const fs::p
   }
   s.protocol.validate(source);
   const double radius = 0.5 * s.mill.drum.diameter_m;
-  const double critical = std::sqrt(9.81 / radius);
+  const double critical =
+      analytic::critical_speed_rad_s(radius, dem::norm(s.mill.simulation.gravity));
   if (speed) {
     if (!std::isfinite(*speed) || *speed < 0.0 || *speed > 3.0 * critical) {
       throw sagmill::InputError("--speed " + io::format_double(*speed) +
@@ -334,7 +337,8 @@ class Run {
     const auto fr = mill().fill_report();
     const auto cs = mill().charge_state();
     const double R = mill().radius_m();
-    const double critical = std::sqrt(9.81 / R);
+    const double critical =
+        analytic::critical_speed_rad_s(R, dem::norm(mill().simulation().settings().gravity));
     const int threads = omp_get_max_threads();
     std::vector<std::pair<fs::path, std::string>> files;
     files.emplace_back(

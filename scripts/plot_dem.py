@@ -28,7 +28,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
-G = 9.81
+G = 9.80665  # standard gravity: analytic::kStandardGravity, the DEM's default gravity
 # The shipped default zone (data/sag_dem.toml [probes.dropping_zone]), fractions of R.
 DEFAULT_ZONE = {"x_min": -0.85, "x_max": 0.35, "y_min": -0.55, "y_max": 0.15, "r_max": 0.92,
                 "bins": 12}

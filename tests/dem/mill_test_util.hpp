@@ -5,6 +5,7 @@
 #include <string>
 
 #include "dem_test_setup.hpp"
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/io/config.hpp"
 
@@ -38,7 +39,7 @@ inline MillSpec spec_from(const std::string& text) {
 
 /// Critical speed √(g/R) of a drum of radius R (rad/s).
 inline double critical_speed(double radius_m) {
-  return std::sqrt(9.81 / radius_m);
+  return sagmill::analytic::critical_speed_rad_s(radius_m);
 }
 
 }  // namespace sagmill::dem::test

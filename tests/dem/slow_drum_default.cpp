@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/dem/measure/batch_means.hpp"
 #include "sagmill/io/data_path.hpp"
@@ -39,7 +40,7 @@ TEST(SlowDrum, DefaultChargeAtOnePointFiveRadPerSecond) {
     p.push_back(m.drum_power_w());
     t.push_back(m.drum_torque_z_n_m());
     const ChargeState c = m.charge_state();
-    gt.push_back(f.charge_mass_kg * 9.81 * c.centre_of_mass.x);
+    gt.push_back(f.charge_mass_kg * sagmill::analytic::kStandardGravity * c.centre_of_mass.x);
     over.push_back(c.fraction_riding_over_top);
   }
   const MeanWithError P = batch_means(p), T = batch_means(t), G = batch_means(gt),

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "dem_test_setup.hpp"
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/dem/drum/cylinder_wall.hpp"
 #include "sagmill/dem/engine/neighbor_list.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
@@ -308,7 +309,7 @@ TEST(Walls, RestingSphereLoadsThePlaneWithItsWeight) {
   const double m = sim.particles().mass[0];
   const WallLoad& l = sim.wall_load(0);
   EXPECT_EQ(l.contacts, 1u);
-  EXPECT_NEAR(l.force.y / (-m * 9.81), 1.0, 1e-3);
+  EXPECT_NEAR(l.force.y / (-m * sagmill::analytic::kStandardGravity), 1.0, 1e-3);
   EXPECT_NEAR(l.torque.z / (0.3 * l.force.y), 1.0, 1e-3);  // r × F about the origin
   EXPECT_NEAR(l.torque.x / (0.2 * l.force.y), 1.0, 1e-3);
   EXPECT_EQ(l.power, 0.0);

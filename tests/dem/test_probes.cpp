@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "dem_test_setup.hpp"
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/dem/engine/walls.hpp"
 #include "sagmill/dem/measure/probes.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
@@ -129,7 +130,7 @@ TEST(ImpactSpectrum, DroppedSphereHitsWithItsFallEnergy) {
   }
   const double m = 2678.0 * 4.0 / 3.0 * M_PI * r * r * r;
   // Speed at the plane after falling 1 cm from 3 m/s.
-  const double v = std::sqrt(v0 * v0 + 2 * 9.81 * 0.01);
+  const double v = std::sqrt(v0 * v0 + 2 * sagmill::analytic::kStandardGravity * 0.01);
   ASSERT_EQ(spectra.pairs().size(), 1u);
   const auto& p = spectra.pairs().begin()->second;
   EXPECT_EQ(p.name, "ore-wall(liner)");

@@ -13,6 +13,7 @@
 #include "dem_test_setup.hpp"
 #include "mesh_test_util.hpp"
 #include "sagmill/analytic/ball_trajectory.hpp"
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/dem/drum/cylinder_wall.hpp"
 #include "sagmill/dem/drum/drum_mesh.hpp"
 #include "sagmill/dem/drum/mesh_drum_wall.hpp"
@@ -30,7 +31,7 @@ double rel(const Vec3& a, const Vec3& b) {
 TEST(ValidateDrumEngine, SphereOnManyTrianglesFeelsOneAnalyticPlane) {
   // Floor z = 0 of 2 × 20 × 20 irregular triangles, 0.1 m cells; gravity −z.
   SimulationSettings s;
-  s.gravity = {0.0, 0.0, -9.81};
+  s.gravity = {0.0, 0.0, -sagmill::analytic::kStandardGravity};
   s.model.rolling = "cdt";
   s.time_step = 2e-5;
   const MaterialTable mat = test::table1(test::pair(0.5, 0.4, 0.05));
@@ -78,7 +79,7 @@ TEST(ValidateDrumEngine, SphereOnManyTrianglesFeelsOneAnalyticPlane) {
 Vec3 land(std::unique_ptr<Wall> wall, const std::shared_ptr<DrumMotion>& motion,
           const analytic::BallTrajectory& b, double r, double omega) {
   SimulationSettings s;
-  s.gravity = {0.0, -9.81, 0.0};
+  s.gravity = {0.0, -sagmill::analytic::kStandardGravity, 0.0};
   s.time_step = 2e-5;
   Simulation sim(s, test::table1(test::pair(0.5, 0.5)));
   sim.add_wall(std::move(wall));
@@ -103,7 +104,8 @@ Vec3 land(std::unique_ptr<Wall> wall, const std::shared_ptr<DrumMotion>& motion,
 
 TEST(ValidateDrumEngine, ReleasedAtALandsAtBOfEquation5) {
   const double R = 3.0, r = 0.02, omega = 1.5;
-  const analytic::BallTrajectory b = analytic::ball_trajectory(R - r, omega, 1.0, 9.81);
+  const analytic::BallTrajectory b =
+      analytic::ball_trajectory(R - r, omega, 1.0, sagmill::analytic::kStandardGravity);
   DrumParameters d;
   d.diameter_m = 2.0 * R;
   d.length_m = 0.3;

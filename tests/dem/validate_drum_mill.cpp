@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mill_test_util.hpp"
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/dem/measure/batch_means.hpp"
 
 namespace sagmill::dem {
@@ -34,7 +35,7 @@ Averages run_and_average(Mill& m, double transient_s, double sample_s, double ev
     const ChargeState c = m.charge_state();
     x.push_back(c.centre_of_mass.x);
     y.push_back(c.centre_of_mass.y);
-    g.push_back(mass * 9.81 * c.centre_of_mass.x);
+    g.push_back(mass * sagmill::analytic::kStandardGravity * c.centre_of_mass.x);
   }
   return {batch_means(p), batch_means(t), batch_means(x), batch_means(y), batch_means(g)};
 }

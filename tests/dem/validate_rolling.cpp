@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "dem_test_setup.hpp"
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
 #include "sagmill/dem/engine/walls.hpp"
 
@@ -15,7 +16,7 @@ namespace {
 using namespace sagmill::dem;
 using namespace sagmill::dem::test;
 
-constexpr double kG = 9.81;
+constexpr double kG = sagmill::analytic::kStandardGravity;
 
 // Sphere resting on the plane y = 0 at its static Hertz overlap, so it does not bounce.
 struct OnPlane {

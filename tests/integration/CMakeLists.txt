@@ -9,7 +9,7 @@ foreach(extra test_sag_dem.cpp test_sag_sweep.cpp test_sag_fit.cpp test_sag_cont
 endforeach()
 sagmill_add_gtest(test_integration
   SOURCES ${SAGMILL_INTEGRATION_SOURCES}
-  DEPS sagmill::io nlohmann_json::nlohmann_json
+  DEPS sagmill::io sagmill::analytic nlohmann_json::nlohmann_json
   LABELS integration)
 # Test inputs of the integration tests, the source tree (scripts), and mpiexec for the MPI
 # sweep test (an MPI build has it: CI builds with SAGMILL_WITH_MPI=ON).

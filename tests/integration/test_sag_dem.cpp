@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "test_support.hpp"
 
@@ -27,7 +28,7 @@ using sagmill::test::run_command;
 using sagmill::test::TempDir;
 
 // The critical speed of the test drum: sqrt(g / R) with R = 0.5 m.
-const double kCritical = std::sqrt(9.81 / 0.5);
+const double kCritical = sagmill::analytic::critical_speed_rad_s(0.5);
 
 std::string small_config(const std::string& extra = "") {
   return "materials_file = \"" + data_path("materials/paper-table1.toml") +

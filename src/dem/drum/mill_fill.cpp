@@ -164,7 +164,8 @@ void Mill::fill_factory() {
   }
   // Insert in batches every `interval` so that a batch falls clear (one diameter) before
   // the next one arrives in the same region; batch size from the rate.
-  const double fall = std::sqrt(2.0 * (height + dmax) / 9.81);
+  const double g = norm(sim_->settings().gravity);
+  const double fall = std::sqrt(2.0 * (height + dmax) / (g > 0.0 ? g : analytic::kStandardGravity));
   const double interval = fall;
   const std::size_t batch =
       std::max<std::size_t>(1, static_cast<std::size_t>(q.factory_rate_per_s * interval));

@@ -157,7 +157,7 @@ void Simulation::Impl::check_wall_materials() const {
 
 SimulationSettings read_simulation_settings(const io::ConfigSection& s) {
   SimulationSettings out;
-  const auto g = s.get_double_array("gravity_m_s2", {0.0, -9.81, 0.0});
+  const auto g = s.get_double_array("gravity_m_s2", {0.0, -analytic::kStandardGravity, 0.0});
   if (g.size() != 3) {
     throw InputError(s.where("gravity_m_s2") + ": needs 3 numbers (x, y, z), got " +
                      std::to_string(g.size()));

@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/dem/contact/contact_model.hpp"
 #include "sagmill/dem/contact/material.hpp"
 #include "sagmill/dem/engine/impact_event.hpp"
@@ -28,7 +29,9 @@ namespace sagmill::dem {
 class NeighborList;
 
 struct SimulationSettings {
-  Vec3 gravity{0.0, -9.81, 0.0};  ///< m/s²; the toolkit's convention is gravity along -y
+  /// m/s²; the toolkit's convention is gravity along -y, standard gravity by default (the
+  /// one constant every part of sagmill uses, analytic::kStandardGravity).
+  Vec3 gravity{0.0, -analytic::kStandardGravity, 0.0};
   /// Time step (s); 0 picks rayleigh_fraction × the smallest particle Rayleigh time.
   double time_step = 0.0;
   /// Default step and stability limit as a fraction of the Rayleigh time.
