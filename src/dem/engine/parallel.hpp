@@ -57,6 +57,76 @@ struct ThreadSplit {
   std::size_t stolen = 0;  ///< groups run by a thread other than their run's owner, last call
 };
 
+/// The first chunk of thread k's run: the group boundary (a multiple of `align`, or the
+/// end) whose cost prefix is nearest to the shares of threads 0..k-1 (monotone in k, so the
+/// runs neither overlap nor leave gaps).
+inline std::size_t split_boundary(const ThreadSplit& split, std::size_t chunks, std::size_t align,
+                                  std::size_t k) {
+  const std::vector<double>& prefix = split.prefix;
+  const std::size_t groups = (chunks + align - 1) / align;
+  auto at = [&](std::size_t g) { return std::min(g * align, chunks); };
+  double before = 0.0;
+  for (std::size_t q = 0; q < k && q < split.share.size(); ++q)
+    before += split.share[q];
+  const double target = prefix[chunks] * before;
+  std::size_t lo = 0, hi = groups;  // first boundary g with prefix[at(g)] >= target
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (prefix[at(mid)] < target) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  if (lo > 0 && target - prefix[at(lo - 1)] < prefix[at(lo)] - target) --lo;
+  return at(lo);
+}
+
+/// Claims one group from the back of the run (of `nt` threads' runs) with the most groups
+/// left; false when every run is empty.
+inline bool steal_group(ThreadSplit& split, std::size_t nt, std::uint64_t& group) {
+  for (;;) {
+    std::size_t victim = nt;
+    std::uint64_t most = 0;
+    for (std::size_t v = 0; v < nt; ++v) {
+      const std::uint64_t span = split.runs[v].span.load(std::memory_order_relaxed);
+      const std::uint64_t f = span >> 32, b = span & 0xffffffffu;
+      if (b > f && b - f > most) most = b - f, victim = v;
+    }
+    if (victim == nt) return false;
+    std::atomic<std::uint64_t>& theirs = split.runs[victim].span;
+    std::uint64_t span = theirs.load(std::memory_order_relaxed);
+    while ((span >> 32) < (span & 0xffffffffu)) {
+      if (theirs.compare_exchange_weak(span, span - 1, std::memory_order_acq_rel)) {
+        group = (span & 0xffffffffu) - 1;
+        return true;
+      }
+    }
+  }
+}
+
+/// After a weighted pass: each thread's rate (cost per second), then the shares moved
+/// halfway towards equal finishing times for the next pass.
+inline void update_shares(ThreadSplit& split, std::size_t threads) {
+  // A thread that had nothing to do keeps a small share so that it is measured again.
+  // (`got` becomes the rate in place: no allocation per pass.)
+  double total_rate = 0.0;
+  std::vector<double>& rate = split.got;
+  for (std::size_t t = 0; t < threads; ++t) {
+    rate[t] = split.busy[t] > 0.0 && rate[t] > 0.0 ? rate[t] / split.busy[t] : 0.0;
+    total_rate += rate[t];
+  }
+  if (!(total_rate > 0.0)) return;
+  double sum = 0.0;
+  for (std::size_t t = 0; t < threads; ++t) {
+    const double want = std::max(rate[t] / total_rate, 0.05 / static_cast<double>(threads));
+    split.share[t] = 0.5 * split.share[t] + 0.5 * want;
+    sum += split.share[t];
+  }
+  for (double& s : split.share)
+    s /= sum;
+}
+
 /// As for_each_chunk (each thread one contiguous run of chunks, so no two threads write
 /// the same cache lines), but the runs hold shares of cost(chunk) instead of equal
 /// numbers of chunks: in a drum the dense charge sits on one side, and equal particle
@@ -104,27 +174,8 @@ void for_each_chunk_weighted(std::size_t n, ThreadSplit& split, Cost&& cost, F&&
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     // This thread's block starts at the group boundary whose cost prefix is nearest to
     // its share (monotone in k, so the blocks neither overlap nor leave gaps).
-    const std::size_t groups = (chunks + align - 1) / align;
-    auto at = [&](std::size_t g) { return std::min(g * align, chunks); };
-    auto first_at = [&](std::size_t k) {
-      double before = 0.0;
-      for (std::size_t q = 0; q < k && q < split.share.size(); ++q)
-        before += split.share[q];
-      const double target = prefix[chunks] * before;
-      std::size_t lo = 0, hi = groups;  // first boundary g with prefix[at(g)] >= target
-      while (lo < hi) {
-        const std::size_t mid = (lo + hi) / 2;
-        if (prefix[at(mid)] < target) {
-          lo = mid + 1;
-        } else {
-          hi = mid;
-        }
-      }
-      if (lo > 0 && target - prefix[at(lo - 1)] < prefix[at(lo)] - target) --lo;
-      return at(lo);
-    };
-    const std::size_t cb = t == 0 ? 0 : first_at(t);
-    const std::size_t ce = t + 1 == nt ? chunks : first_at(t + 1);
+    const std::size_t cb = t == 0 ? 0 : split_boundary(split, chunks, align, t);
+    const std::size_t ce = t + 1 == nt ? chunks : split_boundary(split, chunks, align, t + 1);
     const double t0 = omp_get_wtime();
     // Runs in group units (cb and ce are group boundaries, or the end).
     const std::uint64_t gb = (cb + align - 1) / align, ge = (ce + align - 1) / align;
@@ -153,26 +204,8 @@ void for_each_chunk_weighted(std::size_t n, ThreadSplit& split, Cost&& cost, F&&
       run_group(g);
     }
     // Then the back of the run with the most groups left, one group at a time.
-    for (;;) {
-      std::size_t victim = nt;
-      std::uint64_t most = 0;
-      for (std::size_t v = 0; v < nt; ++v) {
-        const std::uint64_t span = split.runs[v].span.load(std::memory_order_relaxed);
-        const std::uint64_t f = span >> 32, b = span & 0xffffffffu;
-        if (b > f && b - f > most) most = b - f, victim = v;
-      }
-      if (victim == nt) break;
-      std::atomic<std::uint64_t>& theirs = split.runs[victim].span;
-      std::uint64_t span = theirs.load(std::memory_order_relaxed);
-      bool claimed = false;
-      while ((span >> 32) < (span & 0xffffffffu)) {
-        if (theirs.compare_exchange_weak(span, span - 1, std::memory_order_acq_rel)) {
-          claimed = true;
-          break;
-        }
-      }
-      if (!claimed) continue;
-      run_group((span & 0xffffffffu) - 1);
+    for (std::uint64_t g; steal_group(split, nt, g);) {
+      run_group(g);
       ++stolen;
     }
     if (t < threads) {
@@ -182,24 +215,7 @@ void for_each_chunk_weighted(std::size_t n, ThreadSplit& split, Cost&& cost, F&&
 #pragma omp atomic
     split.stolen += stolen;
   }
-  // Rates (cost per second), then shares halfway towards equal finishing times. A thread
-  // that had nothing to do keeps a small share so that it is measured again.
-  // (`got` becomes the rate in place: no allocation per pass.)
-  double total_rate = 0.0;
-  std::vector<double>& rate = split.got;
-  for (std::size_t t = 0; t < threads; ++t) {
-    rate[t] = split.busy[t] > 0.0 && rate[t] > 0.0 ? rate[t] / split.busy[t] : 0.0;
-    total_rate += rate[t];
-  }
-  if (!(total_rate > 0.0)) return;
-  double sum = 0.0;
-  for (std::size_t t = 0; t < threads; ++t) {
-    const double want = std::max(rate[t] / total_rate, 0.05 / static_cast<double>(threads));
-    split.share[t] = 0.5 * split.share[t] + 0.5 * want;
-    sum += split.share[t];
-  }
-  for (double& s : split.share)
-    s /= sum;
+  update_shares(split, threads);
 }
 
 /// As for_each_chunk, but threads take chunks one at a time as they finish: for passes
