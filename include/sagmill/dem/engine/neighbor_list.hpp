@@ -84,8 +84,8 @@ class NeighborList {
   void clear();
 
   // --- the list and its history ---------------------------------------------------------
-  /// CSR of pairs by owner: owner i's partners are neighbors()[offsets()[i] ..
-  /// offsets()[i+1]), sorted by stable id.
+  /// CSR of pairs by owner: owner i's partners are the slots
+  /// `[offsets()[i], offsets()[i+1])` of neighbors(), sorted by stable id.
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const HugeVector<std::uint32_t>& neighbors() const { return neighbors_; }
   /// Per slot: the shear spring, the rolling spring (EPSD only, else empty), and 1 if the
