@@ -1,8 +1,9 @@
 #pragma once
 // The Hertz–Mindlin contact law, composed once from its sub-model kernels (normal, damping,
 // tangential, rolling) for any lane type T (lane_ops.hpp): the walls evaluate it for one
-// contact in double, the sphere pairs for two contacts at once (src/dem/engine/pair_kernel.hpp),
-// so the two agree bit for bit by construction.
+// contact in double, the sphere pairs for two contacts at once (src/dem/engine/pair_kernel.hpp).
+// Each lane does the operations of the double instantiation in the same order, so walls and
+// pairs share the bits of one law (tests/dem/test_pair_kernel.cpp checks it).
 #include <type_traits>
 
 #include "sagmill/dem/contact/damping_restitution.hpp"
