@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app_common.hpp"
+#include "sagmill/analytic/critical_speed.hpp"
 #include "sagmill/dem/drum/mesh_io.hpp"
 #include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/dem/measure/mill_run.hpp"
@@ -46,6 +47,7 @@ namespace {
 
 namespace dem = sagmill::dem;
 namespace io = sagmill::io;
+namespace analytic = sagmill::analytic;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 constexpr const char* kTool = "sag_dem";
@@ -382,7 +384,8 @@ class Run {
     const auto fr = mill().fill_report();
     const auto cs = mill().charge_state();
     const double R = mill().radius_m();
-    const double critical = std::sqrt(9.81 / R);
+    const double critical =
+        analytic::critical_speed_rad_s(R, dem::norm(mill().simulation().settings().gravity));
     const int threads = omp_get_max_threads();
     const double total_rotate = state_.rotate_wall_s;
     nlohmann::json j = {

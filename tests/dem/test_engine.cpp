@@ -11,6 +11,9 @@
 #include <set>
 
 #include "dem_test_setup.hpp"
+#include "sagmill/analytic/critical_speed.hpp"
+#include "sagmill/dem/drum/cylinder_wall.hpp"
+#include "sagmill/dem/engine/neighbor_list.hpp"
 #include "sagmill/dem/engine/simulation.hpp"
 #include "sagmill/dem/engine/time_step.hpp"
 #include "sagmill/dem/engine/walls.hpp"
@@ -149,10 +152,10 @@ TEST(NeighborList, MatchesBruteForce) {
     std::set<std::pair<std::uint64_t, std::uint64_t>> listed, expected;
     for (std::size_t i = 0; i < p.size(); ++i) {
       std::uint64_t last = 0;
-      for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-        const auto j = nl.neighbors[s];
+      for (auto s = nl.offsets()[i]; s < nl.offsets()[i + 1]; ++s) {
+        const auto j = nl.neighbors()[s];
         EXPECT_GT(p.id[j], p.id[i]);
-        if (s > nl.offsets[i]) {
+        if (s > nl.offsets()[i]) {
           EXPECT_GT(p.id[j], last);  // sorted by partner id
         }
         last = p.id[j];
@@ -169,19 +172,19 @@ TEST(NeighborList, MatchesBruteForce) {
     EXPECT_GT(expected.size(), 1000u);
     // The transposed index of the pairs across reaction blocks: each such slot has its own
     // record, inside its partner's range, and a partner's records follow slot order.
-    ASSERT_EQ(nl.partner_offsets.size(), p.size() + 1);
-    const std::size_t cross = nl.partner_offsets.back();
-    ASSERT_EQ(nl.reaction.size(), cross);
+    ASSERT_EQ(nl.partner_offsets().size(), p.size() + 1);
+    const std::size_t cross = nl.partner_offsets().back();
+    ASSERT_EQ(nl.reaction().size(), cross);
     std::vector<std::int64_t> slot_of(cross, -1);
     std::size_t across = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-        const auto j = nl.neighbors[s];
+      for (auto s = nl.offsets()[i]; s < nl.offsets()[i + 1]; ++s) {
+        const auto j = nl.neighbors()[s];
         if (NeighborList::same_block(i, j)) continue;
         ++across;
-        const auto k = nl.reaction_index[s];
-        ASSERT_GE(k, nl.partner_offsets[j]);
-        ASSERT_LT(k, nl.partner_offsets[j + 1]);
+        const auto k = nl.reaction_index()[s];
+        ASSERT_GE(k, nl.partner_offsets()[j]);
+        ASSERT_LT(k, nl.partner_offsets()[j + 1]);
         ASSERT_EQ(slot_of[k], -1) << "two slots share record " << k;
         slot_of[k] = s;
       }
@@ -189,7 +192,7 @@ TEST(NeighborList, MatchesBruteForce) {
     EXPECT_EQ(across, cross);
     EXPECT_GT(cross, 10u);  // (three blocks of 1024: the test must see some)
     for (std::size_t j = 0; j < p.size(); ++j) {
-      for (auto k = nl.partner_offsets[j] + 1; k < nl.partner_offsets[j + 1]; ++k)
+      for (auto k = nl.partner_offsets()[j] + 1; k < nl.partner_offsets()[j + 1]; ++k)
         EXPECT_LT(slot_of[k - 1], slot_of[k]);
     }
   }
@@ -204,14 +207,14 @@ TEST(NeighborList, HistoryFollowsStableIdsAcrossReorder) {
     p.push_back({u(rng), u(rng), u(rng)}, {}, {}, 0.02, 1.0, 1.0, 0, i);
   }
   NeighborList nl;
-  nl.rolling_history = true;
+  nl.set_rolling_history(true);
   std::vector<std::uint32_t> order;
   nl.build(p, 0.01, false, order);
   auto tag = [](std::uint64_t a, std::uint64_t b) { return static_cast<double>(a * 10007 + b); };
   for (std::size_t i = 0; i < p.size(); ++i) {
-    for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-      nl.shear[s].v[0] = tag(p.id[i], p.id[nl.neighbors[s]]);
-      nl.roll[s].v[2] = -1.0;
+    for (auto s = nl.offsets()[i]; s < nl.offsets()[i + 1]; ++s) {
+      nl.shear_data()[s].v[0] = tag(p.id[i], p.id[nl.neighbors()[s]]);
+      nl.roll_data()[s].v[2] = -1.0;
     }
   }
   const std::size_t pairs = nl.pair_count();
@@ -222,9 +225,9 @@ TEST(NeighborList, HistoryFollowsStableIdsAcrossReorder) {
     moved |= order[k] != k;
   EXPECT_TRUE(moved);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    for (auto s = nl.offsets[i]; s < nl.offsets[i + 1]; ++s) {
-      EXPECT_EQ(nl.shear[s].v[0], tag(p.id[i], p.id[nl.neighbors[s]]));
-      EXPECT_EQ(nl.roll[s].v[2], -1.0);
+    for (auto s = nl.offsets()[i]; s < nl.offsets()[i + 1]; ++s) {
+      EXPECT_EQ(nl.shear()[s].v[0], tag(p.id[i], p.id[nl.neighbors()[s]]));
+      EXPECT_EQ(nl.roll()[s].v[2], -1.0);
     }
   }
 }
@@ -271,6 +274,31 @@ TEST(Simulation, TangentialHistorySurvivesAddingParticles) {
   EXPECT_NEAR(added / plain, 1.0, 1e-9);
 }
 
+// The hook contract: inside step(n) a hook registered with reads_particles = false runs
+// while the particle arrays lag the engine's packed state, so reading them there is an
+// error, not a stale value; the count is always there. A hook that reads sees each step's
+// positions, and an error thrown out of a step leaves a synchronised state.
+TEST(Simulation, HookThatPromisedNotToReadParticlesGetsAnErrorIfItDoes) {
+  Simulation sim(no_gravity(), table1(pair(0.5, 0.8)));
+  sim.add_particle({{0.0, 0, 0}, {0.1, 0, 0}, {}, 0.0375, kOre});
+  sim.add_particle({{1.0, 0, 0}, {}, {}, 0.0375, kOre});
+  std::size_t counted = 0;
+  sim.set_pre_force_hook([&](Simulation& s, double) { counted = s.particle_count(); }, false);
+  sim.step(3);
+  EXPECT_EQ(counted, 2u);
+  sim.set_pre_force_hook([&](Simulation& s, double) { (void)s.particles(); }, false);
+  EXPECT_THROW(sim.step(3), SimulationError);
+  EXPECT_NO_THROW((void)sim.particles());
+  std::vector<double> seen;
+  sim.set_pre_force_hook(
+      [&](Simulation& s, double) { seen.push_back(s.particles().x[s.index_of(0)]); });
+  sim.step(3);
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_LT(seen[0], seen[1]);
+  EXPECT_LT(seen[1], seen[2]);
+  EXPECT_EQ(seen[2], sim.particles().x[sim.index_of(0)]);
+}
+
 TEST(Walls, RestingSphereLoadsThePlaneWithItsWeight) {
   Simulation sim(SimulationSettings{}, table1(pair(0.3, 0.5)));
   const double r = 0.05;
@@ -281,17 +309,17 @@ TEST(Walls, RestingSphereLoadsThePlaneWithItsWeight) {
   const double m = sim.particles().mass[0];
   const WallLoad& l = sim.wall_load(0);
   EXPECT_EQ(l.contacts, 1u);
-  EXPECT_NEAR(l.force.y / (-m * 9.81), 1.0, 1e-3);
+  EXPECT_NEAR(l.force.y / (-m * sagmill::analytic::kStandardGravity), 1.0, 1e-3);
   EXPECT_NEAR(l.torque.z / (0.3 * l.force.y), 1.0, 1e-3);  // r × F about the origin
   EXPECT_NEAR(l.torque.x / (0.2 * l.force.y), 1.0, 1e-3);
   EXPECT_EQ(l.power, 0.0);
 }
 
 TEST(Walls, CylinderInnerSideAndRotation) {
-  CylinderWall c(1.0, 0, -0.5, 0.5);
-  c.set_angular_velocity_function([](double t) { return 2.0 * t; });
-  c.set_time(0.75);
-  EXPECT_EQ(c.angular_velocity(), 1.5);
+  const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::ramp(0.0, 2.0, 0.0, 1.0));
+  CylinderWall c(1.0, 0, motion, -0.5, 0.5);
+  motion->advance_to(0.75);  // ω = 2 t
+  EXPECT_EQ(c.motion().omega(), 1.5);
   std::vector<WallContact> out;
   c.find_contacts(0, {0.0, -0.97, 0.0}, 0.05, out);
   ASSERT_EQ(out.size(), 1u);
@@ -303,6 +331,31 @@ TEST(Walls, CylinderInnerSideAndRotation) {
   c.find_contacts(0, {0.0, -0.97, 0.7}, 0.05, out);  // beyond the shell's end
   c.find_contacts(0, {0.0, 0.5, 0.0}, 0.05, out);    // well inside
   EXPECT_TRUE(out.empty());
+  EXPECT_THROW(CylinderWall(1.0, 0, nullptr), sagmill::InputError);
+}
+
+// The drum's end plates turn with the same motion as its shell: one DrumMotion, read by
+// both, and a new speed reaches both at once.
+TEST(Walls, EndPlatesTurnWithTheShellsMotion) {
+  const auto motion = std::make_shared<DrumMotion>();
+  CylinderWall shell(1.0, 0, motion, 0.0, 0.4);
+  EndPlate near_end(0.0, 1.0, 1.0, 0, motion), far_end(0.4, -1.0, 1.0, 0, motion);
+  motion->set_speed(2.0);
+  std::vector<WallContact> out;
+  shell.find_contacts(0, {0.0, -0.97, 0.2}, 0.05, out);
+  near_end.find_contacts(0, {0.3, -0.5, 0.04}, 0.05, out);
+  far_end.find_contacts(0, {0.3, -0.5, 0.37}, 0.05, out);
+  near_end.find_contacts(0, {0.3, -0.5, 0.2}, 0.05, out);  // far from either plate
+  far_end.find_contacts(0, {1.2, 0.0, 0.37}, 0.05, out);   // beyond the plate's rim
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_NEAR(out[1].overlap, 0.01, 1e-12);
+  EXPECT_EQ(out[1].normal, (Vec3{0.0, 0.0, 1.0}));
+  EXPECT_EQ(out[2].normal, (Vec3{0.0, 0.0, -1.0}));
+  for (const WallContact& w : out) {
+    EXPECT_EQ(w.wall_velocity, motion->wall_velocity(w.point));
+    EXPECT_EQ(w.wall_angular_velocity, (Vec3{0.0, 0.0, 2.0}));
+  }
+  EXPECT_EQ(out[1].wall_velocity, (Vec3{1.0, 0.6, 0.0}));  // 2 ẑ × (0.3, −0.5)
 }
 
 // A drum turning counter-clockwise drags a resting charge up its rising (+x) side:
@@ -310,9 +363,8 @@ TEST(Walls, CylinderInnerSideAndRotation) {
 TEST(Walls, RotatingDrumDrawsPower) {
   SimulationSettings s;
   Simulation sim(s, table1(pair(0.5, 0.5, 0.05)));
-  auto drum = std::make_unique<CylinderWall>(0.5, kLiner, -0.05, 0.05);
-  CylinderWall* cyl = drum.get();
-  sim.add_wall(std::move(drum));
+  const auto motion = std::make_shared<DrumMotion>();  // driven from the hook
+  sim.add_wall(std::make_unique<CylinderWall>(0.5, kLiner, motion, -0.05, 0.05));
   sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, -0.05}, Vec3{0, 0, 1}, kLiner));
   sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0.05}, Vec3{0, 0, -1}, kLiner));
   for (int k = 0; k < 8; ++k) {
@@ -322,7 +374,7 @@ TEST(Walls, RotatingDrumDrawsPower) {
   double seen_t = -1.0;
   sim.set_pre_force_hook([&](Simulation&, double t) {
     seen_t = t;
-    cyl->set_angular_velocity(t < 0.2 ? 0.0 : 3.0);
+    motion->set_speed(t < 0.2 ? 0.0 : 3.0);
   });
   sim.initialize();
   sim.step(static_cast<std::uint64_t>(0.6 / sim.time_step()));
@@ -343,9 +395,9 @@ TEST(Walls, RollingResistanceActsOnSpinRelativeToTurningWall) {
   // chosen so that its contact point moves with the wall (no slip, no tangential force).
   auto torque_on_sphere = [&](double wall_omega, double sphere_omega, double* normal_force) {
     Simulation sim(no_gravity("cdt"), table1(pair(0.5, 0.5, 0.05)));
-    auto drum = std::make_unique<CylinderWall>(shell, kLiner);
-    drum->set_angular_velocity(wall_omega);
-    sim.add_wall(std::move(drum));
+    const auto motion = std::make_shared<DrumMotion>();
+    motion->set_speed(wall_omega);
+    sim.add_wall(std::make_unique<CylinderWall>(shell, kLiner, motion));
     const double vx = wall_omega * shell - sphere_omega * arm;
     sim.add_particle({{0.0, -rho, 0.0}, {vx, 0.0, 0.0}, {0.0, 0.0, sphere_omega}, radius, kOre});
     sim.initialize();
@@ -386,7 +438,7 @@ TEST(Determinism, BitIdenticalForOneAndTwoThreads) {
     }
     sim->add_wall(
         std::make_unique<BoxWall>(Vec3{-0.406, -0.406, -0.406}, Vec3{0.406, 1.0, 0.406}, kLiner));
-    sim->add_wall(std::make_unique<CylinderWall>(0.558, kLiner));
+    sim->add_wall(std::make_unique<CylinderWall>(0.558, kLiner, std::make_shared<DrumMotion>()));
     EXPECT_GT(sim->particles().size(), kSerialBelow);
     sim->step(300);
     EXPECT_GT(sim->neighbor_rebuilds(), 2u);
@@ -436,7 +488,7 @@ TEST(Determinism, ReactionBlocksGiveTheSameBitsForAnyThreadCount) {
   const auto one = run(1);
   const auto& nl = one->neighbor_list();
   ASSERT_GT(one->particles().size(), 4 * NeighborList::kReactionBlock);
-  const std::size_t across = nl.partner_offsets.back();
+  const std::size_t across = nl.partner_offsets().back();
   EXPECT_GT(across, nl.pair_count() / 20);  // pairs across blocks ...
   EXPECT_LT(across, nl.pair_count() / 2);   // ... and within them
   EXPECT_GT(one->contact_count(), 2000u);

@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include "sagmill/analytic/critical_speed.hpp"
+#include "sagmill/dem/vec3.hpp"
+
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/csv.hpp"
 #include "sagmill/io/data_path.hpp"
@@ -34,7 +37,8 @@ std::vector<io::InputFile> mill_input_files(const io::ConfigSection& root,
 }
 
 double max_drum_speed_rad_s(const MillSpec& spec) {
-  return 3.0 * std::sqrt(9.81 / (0.5 * spec.drum.diameter_m));
+  return 3.0 *
+         analytic::critical_speed_rad_s(0.5 * spec.drum.diameter_m, norm(spec.simulation.gravity));
 }
 
 void check_speed_range(const MillSpec& spec, const std::string& source) {

@@ -24,7 +24,7 @@ std::vector<io::InputFile> mill_input_files(const io::ConfigSection& root,
                                             const std::filesystem::path& base_dir);
 
 /// The largest |ω| a run accepts: 3 × the critical speed √(g/R) of the drum (R = diameter/2,
-/// g = 9.81 m/s²); sag_dem's --speed and every speed of a config's [speed] share it.
+/// g = |the run's gravity|); sag_dem's --speed and every speed of a config's [speed] share it.
 double max_drum_speed_rad_s(const MillSpec& spec);
 
 /// InputError naming `source` and the [speed] keys when a speed of spec.speed lies outside
