@@ -3,7 +3,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -17,6 +19,21 @@ namespace {
 
 std::string errno_text() {
   return std::strerror(errno);
+}
+
+// The size ceilings of the readers protect against hostile files, but a real input may
+// outgrow one; the environment (trusted, docs/security.md) can raise them, never lower.
+std::size_t raised_limit(std::size_t max_bytes) {
+  const char* env = std::getenv(kMaxInputBytesVariable);
+  if (env == nullptr || *env == '\0') return max_bytes;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(env, &end, 10);
+  if (errno != 0 || end == env || *end != '\0' || env[0] == '-') {
+    throw InputError(std::string(kMaxInputBytesVariable) + "='" + env +
+                     "': not a number of bytes (a positive integer)");
+  }
+  return std::max<std::size_t>(max_bytes, static_cast<std::size_t>(v));
 }
 
 std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
@@ -89,10 +106,13 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) 
   }
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(path.string() + ": cannot read size: " + ec.message());
-  if (size > max_bytes) {
+  const std::size_t limit = raised_limit(max_bytes);
+  if (size > limit) {
     throw InputError(path.string() + ": file is " + std::to_string(size) +
-                     " bytes, more than the " + std::to_string(max_bytes) +
-                     " bytes this reader accepts (a limit on untrusted input, docs/security.md)");
+                     " bytes, more than the " + std::to_string(limit) +
+                     " bytes this reader accepts (a limit on untrusted input; raise it with "
+                     "the environment variable " +
+                     kMaxInputBytesVariable + "=BYTES, docs/security.md)");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open for reading");

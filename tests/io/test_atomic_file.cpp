@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <cstdlib>
 
 #include <filesystem>
 
@@ -44,6 +45,30 @@ TEST(AtomicFile, ReadRefusesMissingAndOversizedFiles) {
   write_file_atomically(dir / "big", std::string(100, 'x'));
   EXPECT_THROW(read_file(dir / "big", 99), sagmill::InputError);
   EXPECT_EQ(read_file(dir / "big", 100).size(), 100u);
+}
+
+TEST(AtomicFile, TheSizeLimitNamesTheVariableThatRaisesItAndTheVariableOnlyRaises) {
+  sagmill::test::TempDir dir;
+  write_file_atomically(dir / "big", std::string(100, 'x'));
+  std::string message;
+  try {
+    read_file(dir / "big", 99);
+  } catch (const sagmill::InputError& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("more than the 99 bytes"), std::string::npos) << message;
+  EXPECT_NE(message.find(sagmill::io::kMaxInputBytesVariable), std::string::npos) << message;
+
+  ::setenv(sagmill::io::kMaxInputBytesVariable, "100", 1);
+  EXPECT_EQ(read_file(dir / "big", 99).size(), 100u);
+  ::setenv(sagmill::io::kMaxInputBytesVariable, "10", 1);  // lower than the reader's: ignored
+  EXPECT_EQ(read_file(dir / "big", 100).size(), 100u);
+  EXPECT_THROW(read_file(dir / "big", 99), sagmill::InputError);
+  ::setenv(sagmill::io::kMaxInputBytesVariable, "-5", 1);
+  EXPECT_THROW(read_file(dir / "big", 100), sagmill::InputError);
+  ::setenv(sagmill::io::kMaxInputBytesVariable, "12k", 1);
+  EXPECT_THROW(read_file(dir / "big", 100), sagmill::InputError);
+  ::unsetenv(sagmill::io::kMaxInputBytesVariable);
 }
 
 }  // namespace

@@ -13,8 +13,13 @@ namespace sagmill::io {
 /// Throws std::runtime_error naming the path on any failure (the target is untouched).
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
-/// Reads a whole file. Refuses files larger than `max_bytes` (untrusted input).
-/// Throws InputError naming the path when it is missing, unreadable or too large.
+/// The environment variable that raises every reader's file-size limit (never lowers it).
+inline constexpr const char* kMaxInputBytesVariable = "SAGMILL_MAX_INPUT_BYTES";
+
+/// Reads a whole file. Refuses files larger than `max_bytes`, or than the value of
+/// SAGMILL_MAX_INPUT_BYTES when that is larger (untrusted input). Throws InputError
+/// naming the path when it is missing, unreadable or too large, naming the limit and the
+/// variable that raises it.
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes = 1ull << 30);
 
 }  // namespace sagmill::io
