@@ -36,9 +36,6 @@ TEST(ThreadSplit, EveryChunkOnceAndEveryGroupWholeOnOneThreadWhateverTheShares) 
         // A cost estimate that changes from call to call, and real work that does not
         // follow it, so that the shares keep moving and threads run out at different times.
         auto cost = [&](std::size_t c) { return 1.0 + static_cast<double>((c * 7 + call) % 5); };
-        double total_cost = 0.0;
-        for (std::size_t c = 0; c < chunks; ++c)
-          total_cost += cost(c);
         for_each_chunk_weighted(
             n, split, cost,
             [&](std::size_t c, std::size_t begin, std::size_t end) {

@@ -11,9 +11,6 @@
 namespace sagmill::dem {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kNominalPacking = 0.6;
-
 // Portable, seeded random numbers (std:: distributions differ between libraries).
 class SplitMix {
  public:
