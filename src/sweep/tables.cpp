@@ -152,9 +152,13 @@ std::string nz_curves_csv(const std::vector<CaseResult>& results, const std::str
       bins = std::max(bins, p.nz_bins.size());
   }
   std::vector<std::string> columns = {
-      "index",           "size_mm", "number",      "status",    "omega_rad_s",  "nz",
-      "nz_err",          "nz_free", "nz_free_err", "power_kw",  "power_kw_err", "torque_kn_m",
-      "torque_kn_m_err", "steady",  "settle_s",    "average_s", "dem_seconds"};
+      "index", "size_mm", "number", "status", "omega_rad_s", "nz", "nz_err", "nz_free",
+      "nz_free_err", "power_kw", "power_kw_err", "torque_kn_m", "torque_kn_m_err", "steady",
+      "settle_s", "average_s", "dem_seconds",
+      // The full drum's equivalents of the extensive columns (of a slice: × the factor),
+      // which a drive reads as the mill's load (docs/control.md).
+      "full_drum_factor", "nz_full", "nz_full_err", "power_full_kw", "power_full_kw_err",
+      "torque_full_kn_m", "torque_full_kn_m_err"};
   for (std::size_t k = 0; k < bins; ++k)
     columns.push_back("nz_bin_" + count(k));
   for (std::size_t k = 0; k < bins; ++k)
@@ -162,6 +166,7 @@ std::string nz_curves_csv(const std::vector<CaseResult>& results, const std::str
 
   io::CsvWriter w = writer(std::move(columns), config_hash);
   for (const CaseResult* r : in_plan_order(results)) {
+    const double f = r->full_drum_factor;
     for (const SpeedPoint* p : by_speed(*r)) {
       std::vector<std::string> cells = {count(r->c.index),
                                         format_double(r->c.size_mm),
@@ -179,7 +184,14 @@ std::string nz_curves_csv(const std::vector<CaseResult>& results, const std::str
                                         p->steady ? "1" : "0",
                                         format_double(p->settle_s),
                                         format_double(p->average_s),
-                                        format_double(p->dem_seconds)};
+                                        format_double(p->dem_seconds),
+                                        format_double(f),
+                                        format_double(p->nz.mean * f),
+                                        format_double(p->nz.err * f),
+                                        format_double(p->power_w.mean / 1000.0 * f),
+                                        format_double(p->power_w.err / 1000.0 * f),
+                                        format_double(p->torque_n_m.mean / 1000.0 * f),
+                                        format_double(p->torque_n_m.err / 1000.0 * f)};
       for (std::size_t k = 0; k < bins; ++k)
         cells.push_back(k < p->nz_bins.size() ? format_double(p->nz_bins[k].mean) : "");
       for (std::size_t k = 0; k < bins; ++k)

@@ -145,6 +145,15 @@ TEST(Tables, NzCurvesOneRowPerSpeedWithAllBins) {
       EXPECT_EQ(t.number(row, t.column("nz_free_err")), p.nz_free.err);
       EXPECT_EQ(t.number(row, t.column("power_kw")), p.power_w.mean / 1000.0);
       EXPECT_EQ(t.number(row, t.column("torque_kn_m_err")), p.torque_n_m.err / 1000.0);
+      // The full drum's equivalents (a slice × full_drum_factor), as optimal_speeds.csv.
+      const double f = r.full_drum_factor;
+      EXPECT_EQ(t.number(row, t.column("full_drum_factor")), f);
+      EXPECT_EQ(t.number(row, t.column("torque_full_kn_m")), p.torque_n_m.mean / 1000.0 * f);
+      EXPECT_EQ(t.number(row, t.column("torque_full_kn_m_err")), p.torque_n_m.err / 1000.0 * f);
+      EXPECT_EQ(t.number(row, t.column("power_full_kw")), p.power_w.mean / 1000.0 * f);
+      EXPECT_EQ(t.number(row, t.column("power_full_kw_err")), p.power_w.err / 1000.0 * f);
+      EXPECT_EQ(t.number(row, t.column("nz_full")), p.nz.mean * f);
+      EXPECT_EQ(t.number(row, t.column("nz_full_err")), p.nz.err * f);
       EXPECT_EQ(t.rows[row][t.column("steady")], p.steady ? "1" : "0");
       EXPECT_EQ(t.number(row, t.column("nz_bin_2")), p.nz_bins[2].mean);
       EXPECT_EQ(t.number(row, t.column("nz_bin_2_err")), p.nz_bins[2].err);

@@ -7,7 +7,8 @@
 //     Rows whose status is not "ok" are present with their status and reason, and the
 //     optimum cells (optimal speed, NZ max, power, torque and their errors) left empty.
 //   nz_curves.csv — one row per (case, speed): NZ, NZ in free flight, per sub-bin NZ,
-//     power and torque with their standard errors (the paper's Fig. 6).
+//     power and torque with their standard errors (the paper's Fig. 6), and the full
+//     drum's NZ, power and torque (the torque–speed curve sag_control's DEM load reads).
 //
 // Extensive figures (NZ, power, torque) are of the simulated domain (for a slice, of the
 // slice); the *_full columns are the full drum equivalents (× full_drum_factor). Units:
