@@ -71,6 +71,24 @@ LoadTorque LoadTorque::table(LoadKind kind, std::vector<double> x, std::vector<d
   return l;
 }
 
+LoadTorque LoadTorque::mill_curve(std::shared_ptr<const TorqueSpeedCurve> curve, const Gear& gear,
+                                  double k_sigma, double step_scale, double step_time_s) {
+  if (!curve) throw InputError("load: a mill curve needs a torque-speed curve");
+  gear.validate("load");
+  require_finite("k_sigma", k_sigma);
+  if (!(step_scale >= 0.0) || !std::isfinite(step_scale))
+    throw InputError("load: the step's scale of the mill torque must be a finite number >= 0");
+  require_finite("step time", step_time_s);
+  LoadTorque l;
+  l.kind_ = LoadKind::kMillCurve;
+  l.b_ = step_time_s >= 0.0 ? step_scale : 1.0;
+  l.t0_ = step_time_s >= 0.0 ? step_time_s : -1.0;
+  l.curve_ = std::move(curve);
+  l.gear_ = gear;
+  l.k_sigma_ = k_sigma;
+  return l;
+}
+
 namespace {
 // Piecewise-linear interpolation held constant outside; `slope` gets dy/dx.
 double interpolate(const std::vector<double>& x, const std::vector<double>& y, double v,
@@ -100,11 +118,27 @@ double LoadTorque::torque(double t, double omega_m) const {
       return interpolate(x_, y_, t, nullptr);
     case LoadKind::kTableSpeed:
       return interpolate(x_, y_, omega_m, nullptr);
+    case LoadKind::kMillCurve: {
+      const double w = gear_.mill_speed(omega_m);
+      return gear_.motor_torque(mill_torque(t, w), w);
+    }
   }
   return 0.0;
 }
 
-double LoadTorque::d_torque_d_speed(double /*t*/, double omega_m) const {
+double LoadTorque::mill_torque(double t, double omega_mill) const {
+  const double scale = t0_ >= 0.0 && t >= t0_ ? b_ : 1.0;
+  return scale * curve_->torque(omega_mill, k_sigma_);
+}
+
+double LoadTorque::d_torque_d_speed(double t, double omega_m) const {
+  if (kind_ == LoadKind::kMillCurve) {
+    // T_m = f T_mill(w_m / n): dT_m/dw_m = f T_mill'(w) / n (f constant on each branch).
+    const double w = gear_.mill_speed(omega_m);
+    const double scale = t0_ >= 0.0 && t >= t0_ ? b_ : 1.0;
+    return gear_.torque_factor(mill_torque(t, w), w) * scale * curve_->slope(w, k_sigma_) /
+           gear_.ratio;
+  }
   if (kind_ != LoadKind::kTableSpeed) return 0.0;
   double slope = 0.0;
   interpolate(x_, y_, omega_m, &slope);
@@ -119,6 +153,8 @@ std::vector<double> LoadTorque::breakpoints() const {
       return {t0_, t1_};
     case LoadKind::kTableTime:
       return x_;
+    case LoadKind::kMillCurve:
+      return t0_ >= 0.0 ? std::vector<double>{t0_} : std::vector<double>{};
     default:
       return {};
   }
@@ -131,6 +167,13 @@ double LoadTorque::max_abs_torque() const {
     case LoadKind::kStep:
     case LoadKind::kRamp:
       return std::max(std::abs(a_), std::abs(b_));
+    case LoadKind::kMillCurve: {
+      const double lo = curve_->min_speed(), hi = curve_->max_speed();
+      double at = lo;
+      curve_->max_abs_torque(lo, hi, k_sigma_, &at);
+      const double scale = std::max(1.0, b_);
+      return std::abs(gear_.motor_torque(scale * curve_->torque(at, k_sigma_), at));
+    }
     default: {
       double m = 0.0;
       for (double v : y_)
@@ -138,6 +181,37 @@ double LoadTorque::max_abs_torque() const {
       return m;
     }
   }
+}
+
+double LoadTorque::peak_torque(double lo, double hi, double* at_rad_s) const {
+  if (lo > hi) std::swap(lo, hi);
+  if (kind_ == LoadKind::kMillCurve) {
+    double at = 0.0;
+    curve_->max_abs_torque(gear_.mill_speed(lo), gear_.mill_speed(hi), k_sigma_, &at);
+    if (at_rad_s) *at_rad_s = gear_.motor_speed(at);
+    // The larger of the curve and the stepped curve (a step may raise or lower it).
+    const double scale = std::max(1.0, b_);
+    return std::abs(gear_.motor_torque(scale * curve_->torque(at, k_sigma_), at));
+  }
+  if (kind_ == LoadKind::kTableSpeed) {
+    // Piecewise linear: the largest |T| is at an end of [lo, hi] or at a knot inside it.
+    double best = -1.0, where = lo;
+    auto consider = [&](double w) {
+      const double v = std::abs(interpolate(x_, y_, w, nullptr));
+      if (v > best) {
+        best = v;
+        where = w;
+      }
+    };
+    consider(lo);
+    consider(hi);
+    for (double x : x_)
+      if (x > lo && x < hi) consider(x);
+    if (at_rad_s) *at_rad_s = where;
+    return best;
+  }
+  if (at_rad_s) *at_rad_s = std::nan("");
+  return max_abs_torque();
 }
 
 }  // namespace sagmill::control

@@ -11,7 +11,8 @@
 
 namespace sagmill::control {
 
-void check_reachable(const MotorParams& m, double target_speed, double load_torque_n_m) {
+void check_reachable(const MotorParams& m, double target_speed, double load_torque_n_m,
+                     double load_at_rad_s) {
   const double wm = std::abs(target_speed) / m.frame_factor();
   std::ostringstream msg;
   msg.precision(6);
@@ -22,12 +23,28 @@ void check_reachable(const MotorParams& m, double target_speed, double load_torq
         << m.max_speed_rad_s;
     throw InputError(msg.str());
   }
-  const double iq =
-      (std::abs(load_torque_n_m) + m.viscous_friction_n_m_s * wm) / m.torque_constant();
+  // The torque the motor must give at least: the largest load on the way to the target
+  // and at it, plus the friction at the target (the fastest the run goes).
+  const double friction = m.viscous_friction_n_m_s * wm;
+  const double needed = std::abs(load_torque_n_m) + friction;
+  const double kt = m.torque_constant();
+  const double iq = needed / kt;
   if (iq > m.current_limit_a) {
-    msg << "target speed " << target_speed << " rad/s is outside the motor's reach: holding it "
-        << "against the load needs i_q = " << iq
-        << " A, above motor.current_limit_a = " << m.current_limit_a << " A";
+    msg << "target speed " << target_speed << " rad/s is outside the motor's reach: the load "
+        << "needs T = " << needed << " N m at the motor shaft";
+    if (std::isfinite(load_at_rad_s)) {
+      msg << " (its largest, at " << load_at_rad_s << " rad/s mechanical on the way from the "
+          << "start to the target";
+      if (friction > 0.0) msg << ", with friction " << friction << " N m";
+      msg << ")";
+    } else if (friction > 0.0) {
+      msg << " (load " << std::abs(load_torque_n_m) << " N m + friction " << friction << " N m)";
+    }
+    msg << ", but the motor gives at most T_max = 1.5 p psi i_max = " << kt * m.current_limit_a
+        << " N m (K_t = " << kt << " N m/A, motor.current_limit_a = " << m.current_limit_a
+        << " A): holding it needs i_q = " << iq
+        << " A. Raise motor.current_limit_a (or flux_wb, pole_pairs), or size the motor for "
+           "the load ([motor.sizing], docs/control.md)";
     throw InputError(msg.str());
   }
   const double we = m.pole_pairs * wm;
@@ -60,7 +77,11 @@ void SimulationSetup::validate() const {
   if (current_loop.mode == CurrentMode::kPiLoop &&
       (!(current_loop.bandwidth_rad_s > 0.0) || !std::isfinite(current_loop.bandwidth_rad_s)))
     throw InputError("current_loop.bandwidth_rad_s must be a finite number > 0");
-  check_reachable(motor, target_speed, load.max_abs_torque());
+  // The load over the speeds the run passes on its way (mechanical, start to target).
+  const double k = motor.frame_factor();
+  double at = 0.0;
+  const double peak = load.peak_torque(initial_speed / k, target_speed / k, &at);
+  check_reachable(motor, target_speed, peak, at);
 }
 
 namespace {

@@ -2,6 +2,7 @@
 // A closed-loop run: discrete-time speed controller (and, in current-loop mode, a
 // discrete dq current PI with decoupling and a voltage limit) at a fixed sample period,
 // zero-order hold, and the plant integrated by CVODE between samples.
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -74,7 +75,10 @@ struct SimulationResult {
 SimulationResult simulate(const SimulationSetup& setup, const SimulationOptions& options = {});
 
 /// Steady-state check of the reach: throws InputError explaining which limit the target
-/// violates. `load_torque_n_m` is the largest load the run will see.
-void check_reachable(const MotorParams& motor, double target_speed, double load_torque_n_m);
+/// violates (for the torque: the torque needed against the torque the motor gives).
+/// `load_torque_n_m` is the largest load the run will see (motor shaft), `load_at_rad_s`
+/// the mechanical speed where a speed-dependent load has it (NaN: not speed-dependent).
+void check_reachable(const MotorParams& motor, double target_speed, double load_torque_n_m,
+                     double load_at_rad_s = std::nan(""));
 
 }  // namespace sagmill::control
