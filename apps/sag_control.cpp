@@ -93,6 +93,8 @@ nlohmann::json inertia_json(const ctl::MillInertia& in) {
 
 nlohmann::json sized_json(const ctl::SizedMotor& s) {
   return {{"load_torque_n_m", s.load_torque_n_m},
+          {"start_torque_n_m", s.start_torque_n_m},
+          {"start_governs", s.start_governs},
           {"rated_torque_n_m", s.rated_torque_n_m},
           {"rated_speed_rad_s", s.rated_speed_rad_s},
           {"rated_power_w", s.rated_power_w},
@@ -510,9 +512,11 @@ int cmd_size(const std::string& path, const ctl::ScenarioOverrides& ov, bool jso
   const double wm = s.target_speed / s.motor.frame_factor();
   // The sized motor: the scenario's, or the default rule's for its load and voltage limit.
   const ctl::SizingRule rule = sc.sizing_rule.value_or(ctl::SizingRule{});
-  const ctl::SizedMotor sized = sc.sized_motor ? *sc.sized_motor
-                                               : ctl::size_motor(rule, s.load.peak_torque(wm, wm),
-                                                                 wm, s.motor.voltage_limit_v);
+  const ctl::SizedMotor sized = sc.sized_motor
+                                    ? *sc.sized_motor
+                                    : ctl::size_motor(rule, std::abs(s.load.torque(0.0, wm)),
+                                                      s.load.peak_torque(0.0, wm, nullptr, false),
+                                                      wm, s.motor.voltage_limit_v);
   ctl::MotorParams sized_motor = sized.motor;
   sized_motor.inertia_kg_m2 = sc.inertia ? sc.inertia->motor_kg_m2 : sized.rotor_inertia_kg_m2;
   sized_motor.viscous_friction_n_m_s = s.motor.viscous_friction_n_m_s;
@@ -564,7 +568,13 @@ int cmd_size(const std::string& path, const ctl::ScenarioOverrides& ov, bool jso
       "load at the target %.5g N m at %.5g rad/s (motor shaft); largest on the way %.5g N m",
       s.load.torque(0.0, wm), wm, peak);
   if (std::isfinite(at)) std::printf(" at %.4g rad/s", at);
-  std::printf("\n%-34s %14s %14s\n", "", "paper's motor", "sized motor");
+  std::printf("\n");
+  std::printf(
+      "rating: T_r = %.3g x max(T_load(w_op) = %.5g, T_start / overload = %.5g / %.3g) "
+      "N m: %s governs\n",
+      rule.torque_margin, sized.load_torque_n_m, sized.start_torque_n_m, rule.overload,
+      sized.start_governs ? "the start from rest" : "the load at the target");
+  std::printf("%-34s %14s %14s\n", "", "paper's motor", "sized motor");
   auto row = [](const char* name, double a, double b, const char* f = "%14.5g") {
     std::printf("%-34s ", name);
     for (double v : {a, b}) {

@@ -183,14 +183,14 @@ double LoadTorque::max_abs_torque() const {
   }
 }
 
-double LoadTorque::peak_torque(double lo, double hi, double* at_rad_s) const {
+double LoadTorque::peak_torque(double lo, double hi, double* at_rad_s, bool with_step) const {
   if (lo > hi) std::swap(lo, hi);
   if (kind_ == LoadKind::kMillCurve) {
     double at = 0.0;
     curve_->max_abs_torque(gear_.mill_speed(lo), gear_.mill_speed(hi), k_sigma_, &at);
     if (at_rad_s) *at_rad_s = gear_.motor_speed(at);
     // The larger of the curve and the stepped curve (a step may raise or lower it).
-    const double scale = std::max(1.0, b_);
+    const double scale = with_step ? std::max(1.0, b_) : 1.0;
     return std::abs(gear_.motor_torque(scale * curve_->torque(at, k_sigma_), at));
   }
   if (kind_ == LoadKind::kTableSpeed) {

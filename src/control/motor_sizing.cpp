@@ -51,12 +51,16 @@ void SizingRule::validate(const std::string& where) const {
   }
 }
 
-SizedMotor size_motor(const SizingRule& rule, double load_torque_n_m, double w_op,
-                      double voltage_limit_v) {
+SizedMotor size_motor(const SizingRule& rule, double load_torque_n_m, double start_torque_n_m,
+                      double w_op, double voltage_limit_v) {
   rule.validate("motor.sizing");
   if (!(load_torque_n_m > 0.0) || !std::isfinite(load_torque_n_m)) {
     throw InputError("motor.sizing: the load torque at the operating speed is " +
                      num(load_torque_n_m) + " N m; sizing needs a load > 0");
+  }
+  if (!(start_torque_n_m >= 0.0) || !std::isfinite(start_torque_n_m)) {
+    throw InputError("motor.sizing: the load's largest torque from rest is " +
+                     num(start_torque_n_m) + " N m; it must be a finite number >= 0");
   }
   if (!(w_op > 0.0) || !std::isfinite(w_op))
     throw InputError("motor.sizing: the operating speed must be > 0 (got " + num(w_op) + ")");
@@ -64,7 +68,10 @@ SizedMotor size_motor(const SizingRule& rule, double load_torque_n_m, double w_o
     throw InputError("motor.sizing: motor.voltage_limit_v must be > 0");
   SizedMotor s;
   s.load_torque_n_m = load_torque_n_m;
-  s.rated_torque_n_m = rule.torque_margin * load_torque_n_m;
+  s.start_torque_n_m = start_torque_n_m;
+  s.start_governs = start_torque_n_m / rule.overload > load_torque_n_m;
+  s.rated_torque_n_m =
+      rule.torque_margin * std::max(load_torque_n_m, start_torque_n_m / rule.overload);
   s.rated_speed_rad_s = w_op;
   s.rated_power_w = s.rated_torque_n_m * w_op;
   const double w_max = rule.speed_margin * w_op;

@@ -92,11 +92,11 @@ SizingRule read_sizing(const io::ConfigSection& s) {
   r.overload = s.get_double("overload", r.overload, Range{1.0, 100.0});
   r.speed_margin = s.get_double("speed_margin", r.speed_margin, Range{1.0, 100.0});
   r.rated_frequency_hz =
-      s.get_double("rated_frequency_hz", r.rated_frequency_hz, Range{0.0, 1e5, false, true});
-  r.reactance_pu = s.get_double("reactance_pu", r.reactance_pu, Range{0.0, 1.0, false, false});
-  r.resistance_pu = s.get_double("resistance_pu", r.resistance_pu, Range{0.0, 1.0, false, false});
+      s.get_double("rated_frequency_hz", r.rated_frequency_hz, Range{0.0, 1e5, true, false});
+  r.reactance_pu = s.get_double("reactance_pu", r.reactance_pu, Range{0.0, 1.0, true, true});
+  r.resistance_pu = s.get_double("resistance_pu", r.resistance_pu, Range{0.0, 1.0, true, true});
   r.voltage_headroom =
-      s.get_double("voltage_headroom", r.voltage_headroom, Range{0.0, 1.0, true, false});
+      s.get_double("voltage_headroom", r.voltage_headroom, Range{0.0, 1.0, false, true});
   r.shear_stress_pa = s.get_double("shear_stress_pa", r.shear_stress_pa, Range::positive());
   r.rotor_length_to_diameter =
       s.get_double("rotor_length_to_diameter", r.rotor_length_to_diameter, Range::positive());
@@ -284,7 +284,7 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
   auto& target = sc.target;
   target.gear_ratio = tgt.get_double("gear_ratio", 30.0, Range::positive());
   sc.gear.ratio = target.gear_ratio;
-  sc.gear.efficiency = tgt.get_double("gear_efficiency", 1.0, Range{0.0, 1.0, false, true});
+  sc.gear.efficiency = tgt.get_double("gear_efficiency", 1.0, Range{0.0, 1.0, true, false});
   target.paper_target_rad_s = optional_double(tgt, "paper_target_rad_s", Range::any());
   target.paper_v_op_rad_s = optional_double(tgt, "paper_v_op_rad_s", Range::any());
   const auto direct = optional_double(tgt, "speed_rad_s", Range::any());
@@ -430,8 +430,10 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
     // business, and every scenario of the same case gets the same motor).
     const double w_op = setup.target_speed;
     const double t_op = std::abs(setup.load.torque(0.0, w_op));
+    const double t_start = setup.load.peak_torque(0.0, w_op, nullptr, false);
     try {
-      sc.sized_motor = size_motor(*sc.sizing_rule, t_op, w_op, setup.motor.voltage_limit_v);
+      sc.sized_motor =
+          size_motor(*sc.sizing_rule, t_op, t_start, w_op, setup.motor.voltage_limit_v);
     } catch (const InputError& e) {
       throw InputError(path.string() + ": " + e.what());
     }

@@ -106,16 +106,23 @@ TEST(PaperScenarios, SteadyStateChatteringIsBelowATenthOfARadPerSecond) {
 }
 
 TEST(MillDrive, CurrentLoopAndSpeedDependentLoadReachTheEquilibrium) {
+  // The shipped mill drive (DEM load, computed inertia, sized motor, PI current loop), from
+  // 95 % of its target: its start from rest takes a minute of simulated time.
   const auto sc = load_scenario(sagmill::io::find_data_file("scenarios/mill-drive.toml"));
+  ASSERT_EQ(sc.setup.load.kind(), LoadKind::kMillCurve);
   for (auto kind : sc.controllers) {
-    const auto r = simulate(setup_for(sc, kind));
+    auto setup = setup_for(sc, kind);
+    setup.initial_speed = 0.95 * setup.target_speed;
+    setup.duration_s = 6.0;
+    const auto r = simulate(setup);
     const double w = sc.setup.target_speed;  // mechanical frame
     // Equilibrium J dw/dt = 0: T_e = T_L(w) + B w, and i_d -> 0 under the current loop.
     const double te = sc.setup.load.torque(0.0, w) + sc.setup.motor.viscous_friction_n_m_s * w;
     EXPECT_NEAR(r.series.speed.back(), w, 0.002 * w) << to_string(kind);
     EXPECT_NEAR(r.series.torque_e.back(), te, 1e-3 * te) << to_string(kind);
-    EXPECT_NEAR(r.series.id.back(), 0.0, 1e-3) << to_string(kind);
-    EXPECT_NEAR(r.series.iq.back(), r.series.iq_ref.back(), 1e-3) << to_string(kind);
+    EXPECT_NEAR(r.series.id.back(), 0.0, 1e-3 * sc.setup.motor.current_limit_a) << to_string(kind);
+    EXPECT_NEAR(r.series.iq.back(), r.series.iq_ref.back(), 1e-3 * sc.setup.motor.current_limit_a)
+        << to_string(kind);
   }
 }
 

@@ -49,7 +49,9 @@ class LoadTorque {
   /// Largest |T_L| while the motor turns at mechanical speeds in [lo, hi] (speed-dependent
   /// loads; the others: max_abs_torque()), and the speed where it is (`at_rad_s`, NaN for
   /// a load that does not depend on the speed).
-  double peak_torque(double lo_rad_s, double hi_rad_s, double* at_rad_s = nullptr) const;
+  /// `with_step = false`: a mill curve without its step (the nominal charge).
+  double peak_torque(double lo_rad_s, double hi_rad_s, double* at_rad_s = nullptr,
+                     bool with_step = true) const;
   /// kMillCurve: the curve, the gear and k (null / default otherwise).
   const std::shared_ptr<const TorqueSpeedCurve>& curve() const { return curve_; }
   const Gear& gear() const { return gear_; }

@@ -3,7 +3,11 @@
 // From the load torque at the motor shaft at the operating speed (the DEM's torque at the
 // optimal speed, through the gear) and the inverter's voltage limit V (peak phase):
 //
-//   rated torque    T_r = torque_margin × T_load(w_op);  rated speed w_r = w_op; P_r = T_r w_r
+//   rated torque    T_r = torque_margin × max(T_load(w_op), T_start / overload), T_start the
+//                   largest load between rest and w_op: the DEM's torque at the optimal speed
+//                   with a margin, unless the start needs more than the overload gives (a
+//                   mill's torque falls with speed above ~0.8 rad/s: the start can govern);
+//                   rated speed w_r = w_op; P_r = T_r w_r
 //   maximum speed   w_max = speed_margin × w_r
 //   pole pairs      p = round(2π f_r / w_r) (at least 1): the rated electrical frequency
 //                   near f_r (a 50 Hz machine)
@@ -20,8 +24,8 @@
 //                   sigma))^(1/3) and J = ½ rho π r⁴ l (a figure to set the motor's share beside
 //                   the mill's referred inertia, not a catalogue value)
 //
-// The result passes check_reachable at w_op against T_load by construction; the reach over a
-// whole run (a start from rest meets the load's peak) is checked like any other motor.
+// So T_max >= torque_margin × T_start: the result starts the mill from rest and holds w_op with
+// the margin by construction (check_reachable still checks every run, like any motor's).
 #include <string>
 
 #include "sagmill/control/motor.hpp"
@@ -45,8 +49,10 @@ struct SizingRule {
 };
 
 struct SizedMotor {
-  MotorParams motor;             ///< mechanical speed frame; inertia_kg_m2 = the rotor's alone
-  double load_torque_n_m = 0.0;  ///< T_load(w_op) at the motor shaft, the input
+  MotorParams motor;              ///< mechanical speed frame; inertia_kg_m2 = the rotor's alone
+  double load_torque_n_m = 0.0;   ///< T_load(w_op) at the motor shaft, the input
+  double start_torque_n_m = 0.0;  ///< T_start, the largest load from rest to w_op, the input
+  bool start_governs = false;     ///< T_start / overload > T_load(w_op) set the rating
   double rated_torque_n_m = 0.0;
   double rated_speed_rad_s = 0.0;
   double rated_power_w = 0.0;
@@ -62,8 +68,9 @@ struct SizedMotor {
 };
 
 /// The motor of the rule for a load `load_torque_n_m` (> 0, motor shaft) at the operating
-/// speed `operating_speed_rad_s` (> 0, mechanical), inverter limit `voltage_limit_v`.
-SizedMotor size_motor(const SizingRule& rule, double load_torque_n_m, double operating_speed_rad_s,
-                      double voltage_limit_v);
+/// speed `operating_speed_rad_s` (> 0, mechanical), the largest load on the way up from rest
+/// `start_torque_n_m` (>= 0), inverter limit `voltage_limit_v`.
+SizedMotor size_motor(const SizingRule& rule, double load_torque_n_m, double start_torque_n_m,
+                      double operating_speed_rad_s, double voltage_limit_v);
 
 }  // namespace sagmill::control
