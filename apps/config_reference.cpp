@@ -333,6 +333,8 @@ std::vector<Kind> kinds() {
                 {"scenarios/paper-comparison.toml", ""},
                 {"scenarios/paper-disturbance.toml", ""},
                 {"scenarios/mill-drive.toml", ""},
+                {"scenarios/mill-dem-comparison.toml", ""},
+                {"scenarios/mill-dem-disturbance.toml", ""},
                 {"", "[load]\ntype = \"step\"\nstep_torque_n_m = 1.0\n"},
                 {"", "[load]\ntype = \"ramp\"\nramp_to_n_m = 1.0\nramp_end_s = 1.0\n"},
                 {"", "[load]\ntype = \"table\"\n"}},

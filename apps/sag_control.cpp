@@ -630,7 +630,7 @@ int run(int argc, char** argv) {
   std::optional<std::string> out_dir;
   std::size_t trace_rows = 100000;
   std::optional<std::string> controller, model;
-  std::optional<double> duration, period;
+  std::optional<double> duration, period, band;
   int threads = 1;
   auto add_common = [&](CLI::App* sub) {
     sub->add_option("scenario", scenario, "scenario TOML (data/scenarios/*.toml)")->required();
@@ -639,6 +639,8 @@ int run(int argc, char** argv) {
                     "run only this controller: traditional, improved, boundary_layer, pi");
     sub->add_option("--duration", duration, "simulated time (s), overrides the scenario");
     sub->add_option("--sample-period", period, "controller sample period (s)");
+    sub->add_option("--band", band,
+                    "settling band, a fraction of the target (overrides metrics.band_fraction)");
     sub->add_option("--model", model, "response-surface model file for the target speed");
     sub->add_flag("--quiet", quiet, "no progress line on a terminal");
     sub->add_option("--threads", threads,
@@ -692,7 +694,7 @@ int run(int argc, char** argv) {
     sagmill::app::print_version(kTool);
     return 0;
   }
-  ctl::ScenarioOverrides ov{controller, duration, period, model};
+  ctl::ScenarioOverrides ov{controller, duration, period, model, band};
   omp_set_num_threads(threads);  // the DEM fill of a [mill] charge: 1 thread unless asked
   if (*run_cmd) return cmd_run(scenario, ov, json, out_dir, force, trace_rows, quiet);
   if (*inertia_cmd) return cmd_inertia(scenario, ov, json);

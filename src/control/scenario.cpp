@@ -221,6 +221,7 @@ std::string effective_overrides(const ScenarioOverrides& o) {
   if (o.duration_s) s << "|duration_s=" << *o.duration_s;
   if (o.sample_period_s) s << "|sample_period_s=" << *o.sample_period_s;
   if (o.model_path) s << "|model=" << *o.model_path;
+  if (o.band_fraction) s << "|band_fraction=" << *o.band_fraction;
   return s.str();
 }
 
@@ -375,6 +376,12 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
       if (r.kind == kind) g = r;
     sc.controllers = {kind};
     sc.run_gains = {g};
+  }
+  if (overrides.band_fraction) {
+    if (!(*overrides.band_fraction > 0.0 && *overrides.band_fraction <= 1.0))
+      throw InputError("--band must lie in (0, 1] (got " +
+                       std::to_string(*overrides.band_fraction) + ")");
+    sc.metrics.band_fraction = *overrides.band_fraction;
   }
   if (overrides.duration_s) {
     if (!(*overrides.duration_s > 0.0)) throw InputError("--duration must be > 0");

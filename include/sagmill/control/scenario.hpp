@@ -69,6 +69,7 @@ struct ScenarioOverrides {
   std::optional<double> duration_s;
   std::optional<double> sample_period_s;
   std::optional<std::string> model_path;
+  std::optional<double> band_fraction;  ///< metrics.band_fraction (the settling band)
 };
 
 /// w0 = gear_ratio * V_op(size, number) from the model file (Eq. 20).
