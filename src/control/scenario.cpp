@@ -269,7 +269,10 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
         if (kind != ControllerKind::kPi)
           throw InputError(run.where(key) + ": a PI gain for the " + to_string(kind) +
                            " controller");
-        g.pi_keys.emplace_back(key, run.get_double(key, 1.0, Range::non_negative()));
+        g.pi_keys.emplace_back(
+            key,
+            run.get_double(key, 1.0,
+                           std::string(key) == "kp" ? Range::positive() : Range::non_negative()));
       }
     }
     sc.controllers.push_back(kind);
@@ -329,8 +332,12 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
   // inertia, and so M, is known.
   const auto pi = ctl.section("pi");
   const double wn = pi.get_double("bandwidth_rad_s", 40.0, Range::positive());
-  const auto pi_kp = optional_double(pi, "kp", Range::positive());
-  const auto pi_ki = optional_double(pi, "ki", Range::non_negative());
+  // (Read now with the motor's gain as given, so that a key is checked and documented
+  // whether or not the file has it; the designed default is redone once J is known.)
+  const bool pi_has_kp = pi.has("kp"), pi_has_ki = pi.has("ki");
+  const auto provisional = design_pi(setup.motor.model_gain(), wn);
+  const double pi_kp = pi.get_double("kp", provisional.kp, Range::positive());
+  const double pi_ki = pi.get_double("ki", provisional.ki, Range::non_negative());
 
   auto loaded = read_load(root.section("load"), path, sc.gear, target.size_mm, target.number);
   setup.load = loaded.load;
@@ -468,8 +475,8 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
     setup.motor.inertia_kg_m2 = sc.inertia->motor_kg_m2;
   }
   const auto designed = design_pi(setup.motor.model_gain(), wn);
-  setup.controller.pi.kp = pi_kp.value_or(designed.kp);
-  setup.controller.pi.ki = pi_ki.value_or(designed.ki);
+  setup.controller.pi.kp = pi_has_kp ? pi_kp : designed.kp;
+  setup.controller.pi.ki = pi_has_ki ? pi_ki : designed.ki;
 
   sc.metrics.disturbance_time_s = setup.load.disturbance_time();
   if (sc.metrics.disturbance_time_s >= setup.duration_s) sc.metrics.disturbance_time_s = -1.0;
