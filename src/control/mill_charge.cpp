@@ -43,9 +43,11 @@ ChargeInertia charge_inertia_from_fill(const sweep::SweepConfig& config, double 
   out.full_drum_factor = f;
   out.fill_time_s = mill.fill_report().settle_time_s;
   std::ostringstream src;
+  src.precision(4);
   src << "DEM fill of " << found->key() << ", " << a.particles << " particles"
       << (f != 1.0 ? " in the slice × " : "");
   if (f != 1.0) src << f;
+  src << "; centre of mass at r = " << a.centre_of_mass_radius_m << " m";
   out.source = src.str();
   return out;
 }
