@@ -187,16 +187,34 @@ class Run {
     return loop();
   }
 
-  /// The state of a checkpoint (InputError when it does not fit the set-up).
+  /// The state of a checkpoint (InputError when it does not fit the set-up, or any part of
+  /// it is inconsistent: the file is untrusted input, checked whole before it is used).
   void restore(const io::CheckpointFile& f) {
+    // The loop's own times are seconds >= 0 (a time far below 0 would make the loop add
+    // intervals for ever).
+    auto seconds = [&](const std::string& name) {
+      const double v = f.get_f64(name);
+      if (!(std::isfinite(v) && v >= 0.0)) {
+        throw sagmill::InputError(f.source() + ": checkpoint section '" + name +
+                                  "': " + io::format_double(v) + " s; it must be finite and >= 0");
+      }
+      return v;
+    };
+    LoopState state;
+    state.next_vtk_s = seconds("app.loop.next_vtk_s");
+    state.vtk_frames = f.get_u64("app.loop.vtk_frames");
+    state.next_checkpoint_s = seconds("app.loop.next_checkpoint_s");
+    state.fill_wall_s = seconds("app.loop.fill_wall_s");
+    state.rotate_wall_s = seconds("app.loop.rotate_wall_s");
+    state.rotate_steps = f.get_u64("app.loop.rotate_steps");
+    const std::uint64_t sessions = f.get_u64("app.loop.sessions");
+    if (sessions >= (std::uint64_t{1} << 62)) {
+      throw sagmill::InputError(f.source() + ": checkpoint section 'app.loop.sessions': " +
+                                std::to_string(sessions) + " sessions, beyond any run's");
+    }
+    state.sessions = sessions + 1;
     run_->restore(f, "app");
-    state_.next_vtk_s = f.get_f64("app.loop.next_vtk_s");
-    state_.vtk_frames = f.get_u64("app.loop.vtk_frames");
-    state_.next_checkpoint_s = f.get_f64("app.loop.next_checkpoint_s");
-    state_.fill_wall_s = f.get_f64("app.loop.fill_wall_s");
-    state_.rotate_wall_s = f.get_f64("app.loop.rotate_wall_s");
-    state_.rotate_steps = f.get_u64("app.loop.rotate_steps");
-    state_.sessions = f.get_u64("app.loop.sessions") + 1;
+    state_ = state;
   }
 
   /// Continues a restored run to its end (or the next signal).

@@ -125,16 +125,37 @@ CheckpointFile CheckpointFile::parse(std::string_view bytes, const std::string& 
   }
   CheckpointFile file;
   file.source_ = source;
+  // Every section takes at least its two lengths: a count beyond that cannot be true (and
+  // is refused before the loop, whatever the bytes after it say).
+  constexpr std::size_t kMinSection = sizeof(std::uint32_t) + sizeof(std::uint64_t);
+  if (count > payload.size() / kMinSection) {
+    throw InputError(source + ": checkpoint header says " + std::to_string(count) +
+                     " sections, more than its " + std::to_string(payload.size()) +
+                     " payload bytes can hold");
+  }
   std::size_t p = 0;
   for (std::uint32_t i = 0; i < count; ++i) {
     const auto name_len = take<std::uint32_t>(payload, p, source);
-    if (p + name_len > payload.size()) throw InputError(source + ": checkpoint is malformed");
+    if (name_len > payload.size() - p) {
+      throw InputError(source + ": checkpoint is malformed (section " + std::to_string(i) +
+                       ": a name of " + std::to_string(name_len) + " bytes, " +
+                       std::to_string(payload.size() - p) + " remain)");
+    }
     std::string name(payload.substr(p, name_len));
     p += name_len;
     const auto data_len = take<std::uint64_t>(payload, p, source);
-    if (p + data_len > payload.size()) throw InputError(source + ": checkpoint is malformed");
-    file.sections_.emplace(std::move(name), std::string(payload.substr(p, data_len)));
-    p += data_len;
+    if (data_len > payload.size() - p) {
+      throw InputError(source + ": checkpoint is malformed (section '" + name +
+                       "': " + std::to_string(data_len) + " bytes, " +
+                       std::to_string(payload.size() - p) + " remain)");
+    }
+    std::string data(payload.substr(p, static_cast<std::size_t>(data_len)));
+    p += static_cast<std::size_t>(data_len);
+    // A second section of one name would be ignored: which one a reader sees must not
+    // depend on that.
+    if (!file.sections_.emplace(name, std::move(data)).second) {
+      throw InputError(source + ": checkpoint section '" + name + "' appears twice");
+    }
   }
   if (p != payload.size()) throw InputError(source + ": checkpoint has trailing bytes");
   return file;

@@ -8,7 +8,9 @@
 // The producer's identity (kind of state, its format version, toolkit version, config
 // hash) is stored as ordinary sections by the writer of the state, so the container
 // stays generic. Files are written atomically; a truncated, corrupt or foreign file is
-// refused with an InputError that says which.
+// refused with an InputError that says which. A valid checksum proves no more than that
+// the bytes are what some writer wrote: the readers of the states check every section as
+// untrusted input (dem/engine/state_bytes.hpp; docs/security.md).
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -42,6 +44,8 @@ class CheckpointFile {
   }
   /// InputError naming the section when absent.
   const std::string& get(const std::string& name) const;
+  /// Where the file came from (its path, or what parse() was given), for messages.
+  const std::string& source() const { return source_; }
   template <typename T>
   std::vector<T> get_array(const std::string& name) const {
     const std::string& bytes = get(name);
@@ -57,6 +61,7 @@ class CheckpointFile {
   void write(const std::filesystem::path& path) const;
   /// Reads and verifies magic, version, sizes and checksum.
   static CheckpointFile read(const std::filesystem::path& path);
+  /// The same from bytes in memory; `source` names them in messages.
   static CheckpointFile parse(std::string_view bytes, const std::string& source);
   std::string serialize() const;
 

@@ -95,10 +95,16 @@ std::string CylinderWall::save_state() const {
   return w.str();
 }
 
-void CylinderWall::restore_state(const std::string& bytes) {
+void CylinderWall::check_state(const std::string& bytes) const {
   detail::ByteReader r(bytes, "a cylinder wall");
-  (void)r.scalar<double>();  // ω: the motion's owner restores the motion
+  const double omega = r.scalar<double>("omega");
+  if (!std::isfinite(omega)) r.fail("omega is " + detail::num(omega) + " rad/s, not finite");
   r.finish();
+}
+
+void CylinderWall::restore_state(const std::string& bytes) {
+  // ω: the motion's owner restores the motion; the bytes are only checked.
+  check_state(bytes);
 }
 
 }  // namespace sagmill::dem

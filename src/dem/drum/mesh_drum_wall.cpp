@@ -259,56 +259,135 @@ std::string MeshDrumWall::save_state() const {
   return w.str();
 }
 
-void MeshDrumWall::restore_state(const std::string& bytes) {
+struct MeshDrumWall::SavedCache {
+  double pose_time = 0.0;
+  std::vector<std::size_t> offset;
+  std::vector<std::uint32_t> ids;
+  std::vector<float> dist;
+  std::vector<Vec3> centre0;
+  std::vector<double> reach;
+  double skin = 0.0, allowance = 0.0, theta_at_rebuild = 0.0, max_rho = 0.0;
+  std::uint64_t stale = 0;
+};
+
+MeshDrumWall::SavedCache MeshDrumWall::read_state(const std::string& bytes) const {
   detail::ByteReader r(bytes, "the drum mesh wall");
+  SavedCache c;
+  auto finite = [&](const char* field, double v, double lo) {
+    if (!(std::isfinite(v) && v >= lo)) {
+      r.fail(std::string(field) + " is " + detail::num(v) + "; it must be finite" +
+             (lo > -std::numeric_limits<double>::infinity() ? " and >= " + detail::num(lo) : ""));
+    }
+    return v;
+  };
+  constexpr double kAny = -std::numeric_limits<double>::infinity();
   // The pose: the motion's owner restores the motion (a file of an earlier build may say
   // "scheduled", 0, for a wall that followed its own schedule).
-  (void)r.scalar<std::uint8_t>();
-  pose_time_ = r.scalar<double>();
-  (void)r.scalar<double>();  // θ
-  (void)r.scalar<double>();  // ω
-  r.array(offset_);
-  r.array(ids_);
-  r.array(centre0_);
-  r.array(reach_);
-  skin_ = r.scalar<double>();
-  allowance_ = r.scalar<double>();
-  theta_at_rebuild_ = r.scalar<double>();
-  max_rho_ = r.scalar<double>();
-  stale_.store(r.scalar<std::uint64_t>(), std::memory_order_relaxed);
+  const auto driven = r.scalar<std::uint8_t>("driven");
+  if (driven > 1) r.fail("driven is " + std::to_string(driven) + ", not a flag (0 or 1)");
+  c.pose_time = finite("pose time", r.scalar<double>("pose time"), 0.0);
+  finite("theta", r.scalar<double>("theta"), kAny);
+  finite("omega", r.scalar<double>("omega"), kAny);
+  r.array("cache offsets", c.offset);
+  r.array("cache ids", c.ids);
+  r.array("cache centres", c.centre0);
+  r.array("cache reaches", c.reach);
+  c.skin = finite("skin", r.scalar<double>("skin"), 0.0);
+  c.allowance = finite("rotation allowance", r.scalar<double>("rotation allowance"), 0.0);
+  c.theta_at_rebuild = finite("theta at rebuild", r.scalar<double>("theta at rebuild"), kAny);
+  c.max_rho = finite("largest cached radius", r.scalar<double>("largest cached radius"), 0.0);
+  c.stale = r.scalar<std::uint64_t>("stale queries");
   r.finish();
-  const std::size_t ntri = mesh_->num_triangles();
-  if (offset_.empty() || offset_.back() != ids_.size() || centre0_.size() + 1 != offset_.size() ||
-      reach_.size() != centre0_.size()) {
-    throw InputError("checkpoint: the drum's contact cache is inconsistent");
+  // The CSR: one range per cached sphere, from 0, never decreasing, to the id count (the
+  // restore below and find_contacts walk the ranges unchecked).
+  const std::size_t spheres = c.centre0.size();
+  if (c.offset.size() != spheres + 1 || c.reach.size() != spheres) {
+    r.fail("the cache has " + std::to_string(c.offset.size()) + " offsets and " +
+           std::to_string(c.reach.size()) + " reaches for " + std::to_string(spheres) +
+           " centres (needs one offset more than centres, one reach each)");
   }
-  for (const auto id : ids_) {
-    if (id >= ntri) throw InputError("checkpoint: the drum's contact cache names no triangle");
+  if (c.offset[0] != 0) r.fail("cache offset 0 is " + std::to_string(c.offset[0]) + ", not 0");
+  for (std::size_t i = 0; i < spheres; ++i) {
+    if (c.offset[i + 1] < c.offset[i]) {
+      r.fail("cache offset " + std::to_string(i + 1) + " is " + std::to_string(c.offset[i + 1]) +
+             ", below offset " + std::to_string(i) + " (" + std::to_string(c.offset[i]) +
+             "): the offsets must not decrease");
+    }
+  }
+  if (c.offset[spheres] != c.ids.size()) {
+    r.fail("the last cache offset is " + std::to_string(c.offset[spheres]) + ", not the " +
+           std::to_string(c.ids.size()) + " cached ids");
+  }
+  const std::size_t ntri = mesh_->num_triangles();
+  for (std::size_t k = 0; k < c.ids.size(); ++k) {
+    if (c.ids[k] >= ntri) {
+      r.fail("cached id " + std::to_string(k) + " is triangle " + std::to_string(c.ids[k]) +
+             "; the mesh has " + std::to_string(ntri));
+    }
+  }
+  // Centres near the mesh (the drum frame; 4 × the mesh's largest side around its box covers
+  // every centre the engine's domain allows), so that every distance below is finite.
+  const Aabb box = mesh_->bounds();
+  const Vec3 e = box.extent();
+  const double margin = 4.0 * std::max({e.x, e.y, e.z});
+  for (std::size_t i = 0; i < spheres; ++i) {
+    const Vec3 p = c.centre0[i];
+    if (!(p.x >= box.min.x - margin && p.x <= box.max.x + margin && p.y >= box.min.y - margin &&
+          p.y <= box.max.y + margin && p.z >= box.min.z - margin && p.z <= box.max.z + margin)) {
+      r.fail("cache centre " + std::to_string(i) + " (" + detail::num(p.x) + ", " +
+             detail::num(p.y) + ", " + detail::num(p.z) + ") m lies more than " +
+             detail::num(margin) + " m outside the mesh's bounding box");
+    }
+    finite("a cache reach", c.reach[i], 0.0);
   }
   // The distances from centre0 to the cached triangles, as rebuild() found them (same
   // arithmetic), and so the nearest-first order (a file of an earlier build may list a
   // cache in id order).
-  dist_.assign(ids_.size(), 0.0f);
+  c.dist.assign(c.ids.size(), 0.0f);
   std::vector<std::uint32_t> again, ids;
   std::vector<double> distances;
   std::vector<float> dist;
-  for (std::size_t i = 0; i < centre0_.size(); ++i) {
-    if (offset_[i + 1] == offset_[i]) continue;
-    // filter_candidates wants ascending ids.
-    again.assign(ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]),
-                 ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i + 1]));
+  for (std::size_t i = 0; i < spheres; ++i) {
+    if (c.offset[i + 1] == c.offset[i]) continue;
+    // filter_candidates wants ascending ids, each once.
+    again.assign(c.ids.begin() + static_cast<std::ptrdiff_t>(c.offset[i]),
+                 c.ids.begin() + static_cast<std::ptrdiff_t>(c.offset[i + 1]));
     std::sort(again.begin(), again.end());
-    bvh_->filter_candidates(centre0_[i], 0.0, std::numeric_limits<double>::max(), again.data(),
+    if (std::adjacent_find(again.begin(), again.end()) != again.end()) {
+      r.fail("the cache of sphere " + std::to_string(i) + " lists a triangle twice");
+    }
+    bvh_->filter_candidates(c.centre0[i], 0.0, std::numeric_limits<double>::max(), again.data(),
                             again.size(), ids, &distances);
     if (ids.size() != again.size()) {
-      throw InputError("checkpoint: the drum's contact cache is inconsistent");
+      r.fail("the cache of sphere " + std::to_string(i) + " holds " + std::to_string(again.size()) +
+             " triangles, of which the mesh finds " + std::to_string(ids.size()));
     }
     dist.clear();
     again.clear();
     append_by_distance(ids, distances, again, dist);
-    std::copy(again.begin(), again.end(), ids_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
-    std::copy(dist.begin(), dist.end(), dist_.begin() + static_cast<std::ptrdiff_t>(offset_[i]));
+    std::copy(again.begin(), again.end(), c.ids.begin() + static_cast<std::ptrdiff_t>(c.offset[i]));
+    std::copy(dist.begin(), dist.end(), c.dist.begin() + static_cast<std::ptrdiff_t>(c.offset[i]));
   }
+  return c;
+}
+
+void MeshDrumWall::check_state(const std::string& bytes) const {
+  (void)read_state(bytes);
+}
+
+void MeshDrumWall::restore_state(const std::string& bytes) {
+  SavedCache c = read_state(bytes);
+  pose_time_ = c.pose_time;
+  offset_ = std::move(c.offset);
+  ids_ = std::move(c.ids);
+  dist_ = std::move(c.dist);
+  centre0_ = std::move(c.centre0);
+  reach_ = std::move(c.reach);
+  skin_ = c.skin;
+  allowance_ = c.allowance;
+  theta_at_rebuild_ = c.theta_at_rebuild;
+  max_rho_ = c.max_rho;
+  stale_.store(c.stale, std::memory_order_relaxed);
 }
 
 }  // namespace sagmill::dem

@@ -142,8 +142,8 @@ void Simulation::save_state(io::CheckpointFile& file) const {
   impl_->current_particles("save_state()");
   impl_->save_state(file);
 }
-void Simulation::restore_state(const io::CheckpointFile& file) {
-  impl_->restore_state(file);
+void Simulation::restore_state(const io::CheckpointFile& file, const StateBounds& bounds) {
+  impl_->restore_state(file, bounds);
 }
 
 }  // namespace sagmill::dem

@@ -2,17 +2,21 @@
 // a restored run continues bit-identically to one that was never stopped. The neighbour
 // list saves its own arrays (NeighborList::save_state, neighbor_list_checkpoint.cpp) and
 // the walls theirs (Wall::save_state, beside each class).
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "dem/engine/simulation_impl.hpp"
 #include "dem/engine/state_bytes.hpp"
+#include "sagmill/dem/engine/periodic_z.hpp"
+#include "sagmill/dem/engine/time_step.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/error.hpp"
 
 namespace sagmill::dem {
 
-using detail::get_raw;
 using detail::kStateFormat;
 using detail::put_raw;
 using detail::supported_format;
@@ -80,67 +84,249 @@ void Simulation::Impl::save_state(io::CheckpointFile& f) const {
     f.put("sim.wall." + std::to_string(w), walls_[w]->save_state());
 }
 
-void Simulation::Impl::restore_state(const io::CheckpointFile& f) {
-  if (!supported_format(f.get_u64("sim.format"))) {
-    throw InputError("checkpoint: engine state format " + std::to_string(f.get_u64("sim.format")) +
-                     " is not one of the supported 1 and " + std::to_string(kStateFormat));
+namespace {
+
+std::string at(const Vec3& v) {
+  return "(" + detail::num(v.x) + ", " + detail::num(v.y) + ", " + detail::num(v.z) + ") m";
+}
+
+// Every check of one particle's state, read from the staged arrays: the set-up's materials,
+// the domain and the physics (a sphere of positive, finite size, mass and inertia). Messages
+// name the particle by index and stable id.
+void check_particle(const detail::StateReader& r, const ParticleData& p, std::size_t i,
+                    const MaterialTable& materials, const StateBounds& bounds) {
+  const std::string who = "particle " + std::to_string(i) + " (id " + std::to_string(p.id[i]) + ")";
+  const int m = p.material[i];
+  if (m < 0 || static_cast<std::size_t>(m) >= materials.size()) {
+    r.fail("sim.p.material", who + " has material " + std::to_string(m) + "; the set-up has " +
+                                 std::to_string(materials.size()) + " (0 to " +
+                                 std::to_string(materials.size() - 1) + ")");
+  }
+  const double radius = p.radius[i];
+  const double max_radius = 0.5 * bounds.largest_side();
+  if (!(std::isfinite(radius) && radius > 0.0 && radius <= max_radius)) {
+    r.fail("sim.p.radius", who + " has radius " + detail::num(radius) +
+                               " m; it must be finite, > 0 and at most " + detail::num(max_radius) +
+                               " m (half the domain's largest side)");
+  }
+  const Vec3 x = p.position(i);
+  if (!bounds.contains(x)) {
+    r.fail("sim.p.x/y/z", who + " lies at " + at(x) + ", outside " + bounds.what + ", [" +
+                              detail::num(bounds.lo.x) + ", " + detail::num(bounds.hi.x) + "] x [" +
+                              detail::num(bounds.lo.y) + ", " + detail::num(bounds.hi.y) + "] x [" +
+                              detail::num(bounds.lo.z) + ", " + detail::num(bounds.hi.z) + "] m");
+  }
+  const double vmax = bounds.max_speed_m_s;
+  const double speed = norm(p.velocity(i));
+  if (!(speed <= vmax)) {
+    r.fail("sim.p.vx/vy/vz", who + " moves at " + detail::num(speed) + " m/s; the limit is " +
+                                 detail::num(vmax) + " m/s (finite, below any granular flow's)");
+  }
+  const double spin = norm(p.angular_velocity(i)) * radius;
+  if (!(spin <= vmax)) {
+    r.fail("sim.p.wx/wy/wz", who + " spins with a surface speed of " + detail::num(spin) +
+                                 " m/s; the limit is " + detail::num(vmax) + " m/s");
+  }
+  if (!detail::finite(p.force(i)) || !detail::finite(p.torque(i))) {
+    r.fail("sim.p.fx/fy/fz/tx/ty/tz", who + " has force " + detail::fmt(p.force(i)) +
+                                          " N and torque " + detail::fmt(p.torque(i)) +
+                                          " N m; both must be finite");
+  }
+  // The engine's mass is ρ 4/3 π R³ of the material; a factor of 1000 either way leaves room
+  // for an edited materials file (--allow-changed-inputs) and refuses nonsense.
+  const double rho = materials[m].density;
+  const double volume = (4.0 / 3.0) * M_PI * radius * radius * radius;
+  const double mass = p.mass[i];
+  if (!(std::isfinite(mass) && mass >= 1e-3 * rho * volume && mass <= 1e3 * rho * volume)) {
+    r.fail("sim.p.mass", who + " has mass " + detail::num(mass) + " kg, a density of " +
+                             detail::num(mass / volume) + " kg/m3; its material's is " +
+                             detail::num(rho) + " kg/m3 (at most a factor 1000 off)");
+  }
+  // No body inside its sphere has a moment of inertia above m R² (a solid sphere: 2/5 m R²).
+  const double inertia = p.inertia[i];
+  if (!(std::isfinite(inertia) && inertia > 0.0 && inertia <= mass * radius * radius)) {
+    r.fail("sim.p.inertia", who + " has moment of inertia " + detail::num(inertia) +
+                                " kg m2; it must be finite, > 0 and at most m R2 = " +
+                                detail::num(mass * radius * radius) + " kg m2");
+  }
+}
+
+}  // namespace
+
+void Simulation::Impl::restore_state(const io::CheckpointFile& f, const StateBounds& bounds) {
+  // A checkpoint is untrusted input: the whole state is read into locals and checked (every
+  // length against its section before it is allocated, every index, the physics) before
+  // anything of this simulation changes, so that a refused file leaves it as it was.
+  const detail::StateReader r(f);
+  const std::uint64_t format = r.u64("sim.format");
+  if (!supported_format(format)) {
+    r.fail("sim.format", "engine state format " + std::to_string(format) +
+                             " is not one of the supported 1 and " + std::to_string(kStateFormat));
   }
   const std::string want = setup_fingerprint(settings_, materials_.size(), walls_.size());
-  std::string have = f.get("sim.setup");
+  std::string have = r.bytes("sim.setup");
   // States of earlier builds named the skin settings too; the skin comes from the state.
-  const auto skin = have.find("; skin "), next = have.find("; reorder_every");
-  if (skin != std::string::npos && next != std::string::npos && skin < next) {
-    have.erase(skin, next - skin);
+  const auto skin_at = have.find("; skin "), next = have.find("; reorder_every");
+  if (skin_at != std::string::npos && next != std::string::npos && skin_at < next) {
+    have.erase(skin_at, next - skin_at);
   }
   if (have != want) {
-    throw InputError("checkpoint: saved for a different engine set-up (" + have +
+    throw InputError(f.source() + ": checkpoint: saved for a different engine set-up (" + have +
                      ") than this one (" + want + ")");
   }
   if (p_.size() != 0) throw InputError("checkpoint: restore into a simulation with particles");
-  model_.init(materials_);
   check_wall_materials();
-  dt_ = f.get_f64("sim.dt");
-  rayleigh_time_ = f.get_f64("sim.rayleigh_time");
-  skin_ = f.get_f64("sim.skin");
-  time_ = f.get_f64("sim.time");
-  step_ = f.get_u64("sim.step");
-  pair_contacts_ = f.get_u64("sim.pair_contacts");
-  rebuilds_ = f.get_u64("sim.rebuilds");
-  reorders_ = f.get_u64("sim.reorders");
-  rebuilds_since_reorder_ = static_cast<int>(f.get_u64("sim.rebuilds_since_reorder"));
-  rebuild_requested_ = f.get_u64("sim.rebuild_requested") != 0;
-  const std::size_t n = f.get_u64("sim.particles");
-  visit_particle_arrays(p_, [&](const char* name, auto& v) {
-    get_raw(f, name, v);
-    if (v.size() != n) {
-      throw InputError(std::string("checkpoint: section ") + name + " has the wrong length");
-    }
+
+  // The particles: their count against the bytes of the arrays, then every array of
+  // exactly that many.
+  const std::size_t held = r.count<double>("sim.p.x");
+  const std::uint64_t n64 =
+      r.u64_at_most("sim.particles", std::min<std::uint64_t>(held, 0xffffffffu),
+                    "the particles section sim.p.x holds " + std::to_string(held) +
+                        "; the engine indexes at most 2^32 - 1");
+  const auto n = static_cast<std::size_t>(n64);
+  ParticleData p;
+  visit_particle_arrays(p, [&](const char* name, auto& v) {
+    r.array(name, v, n, "one per particle, sim.particles = " + std::to_string(n));
   });
-  get_raw(f, "sim.index_of_id", index_of_id_);
-  if (index_of_id_.size() != n) {
-    throw InputError("checkpoint: particle arrays of unequal length");
+  std::vector<std::size_t> index_of_id;
+  r.array("sim.index_of_id", index_of_id, n, "one per particle");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.id[i] >= n || index_of_id[p.id[i]] != i) {
+      r.fail("sim.p.id", "particle " + std::to_string(i) + " has id " + std::to_string(p.id[i]) +
+                             ", which sim.index_of_id does not map back to it (ids are 0 to " +
+                             std::to_string(n) + " - 1, each once)");
+    }
+    check_particle(r, p, i, materials_, bounds);
+  }
+
+  // The scalars: time and counters, the time step against the set-up's stability limit.
+  const double time = r.f64_at_least("sim.time", 0.0, " s");
+  const double rayleigh_time = r.f64_positive("sim.rayleigh_time", " s");
+  const double dt = r.f64("sim.dt");
+  double dmax = 0.0, limit = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Material& m = materials_[p.material[i]];
+    limit = std::min(limit, dem::rayleigh_time(p.radius[i], m.density, m.shear_modulus, m.poisson));
+    dmax = std::max(dmax, 2.0 * p.radius[i]);
+  }
+  limit *= settings_.rayleigh_fraction;
+  if (settings_.time_step > 0.0) {
+    if (dt != settings_.time_step) {
+      r.fail("sim.dt", "the time step " + detail::num(dt) + " s is not the set-up's time_step " +
+                           detail::num(settings_.time_step) + " s");
+    }
+  } else if (!(std::isfinite(dt) && dt > 0.0 && dt <= limit * (1.0 + 1e-9))) {
+    r.fail("sim.dt", "the time step " + detail::num(dt) + " s is not in (0, " + detail::num(limit) +
+                         " s], the stability limit of these particles (" +
+                         detail::num(100.0 * settings_.rayleigh_fraction) +
+                         " % of the smallest Rayleigh time)");
+  }
+  const double max_skin = std::max({10.0 * dmax, settings_.skin, bounds.largest_side()});
+  const double skin = r.f64_in("sim.skin", 0.0, max_skin, " m");
+  if (settings_.periodic_z.enabled && n > 0 &&
+      !periodic_period_fits(settings_.periodic_z.period(), dmax, skin)) {
+    r.fail("sim.skin", "with a skin of " + detail::num(skin) + " m the periodic period " +
+                           detail::num(settings_.periodic_z.period()) +
+                           " m holds fewer than 3 cells of 2 r_max + skin");
+  }
+  const std::uint64_t step = r.u64("sim.step");
+  const std::size_t slots = r.count<std::uint32_t>("sim.nl.neighbors");
+  const std::uint64_t pair_contacts = r.u64_at_most(
+      "sim.pair_contacts", slots, "the pairs of sim.nl.neighbors: a contact is a listed pair");
+  const std::uint64_t rebuilds = r.u64("sim.rebuilds");
+  const std::uint64_t reorders = r.u64("sim.reorders");
+  const auto rebuilds_since_reorder = static_cast<int>(r.u64_at_most(
+      "sim.rebuilds_since_reorder", std::numeric_limits<int>::max(), "the largest int"));
+  const bool rebuild_requested = r.flag("sim.rebuild_requested");
+
+  // The wall contact history: CSR by particle, each entry naming a wall of the set-up.
+  std::vector<std::uint32_t> wall_offsets, wall_count;
+  std::vector<WallEntry> wall_entries;
+  std::vector<WallLoad> wall_loads;
+  r.array("sim.wall_offsets", wall_offsets, n + 1, "one per particle and one more");
+  r.array_at_most("sim.wall_entries", wall_entries, std::numeric_limits<std::uint32_t>::max(),
+                  "the history's 32-bit offsets");
+  r.array("sim.wall_count", wall_count, n, "one per particle");
+  r.array("sim.wall_loads", wall_loads, walls_.size(), "one per wall of the set-up");
+  if (wall_offsets[0] != 0) {
+    r.fail("sim.wall_offsets", "entry 0 is " + std::to_string(wall_offsets[0]) + ", not 0");
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (p_.material[i] < 0 || static_cast<std::size_t>(p_.material[i]) >= materials_.size() ||
-        p_.id[i] >= n || index_of_id_[p_.id[i]] != i) {
-      throw InputError("checkpoint: particle " + std::to_string(i) +
-                       " has an unknown material or an inconsistent id");
+    if (wall_offsets[i + 1] < wall_offsets[i]) {
+      r.fail("sim.wall_offsets", "entry " + std::to_string(i + 1) + " is " +
+                                     std::to_string(wall_offsets[i + 1]) + ", below entry " +
+                                     std::to_string(i) + " (" + std::to_string(wall_offsets[i]) +
+                                     "): the offsets must not decrease");
     }
   }
+  if (wall_offsets[n] != wall_entries.size()) {
+    r.fail("sim.wall_offsets", "the last entry is " + std::to_string(wall_offsets[n]) +
+                                   ", not the " + std::to_string(wall_entries.size()) +
+                                   " entries of sim.wall_entries");
+  }
+  for (std::size_t e = 0; e < wall_entries.size(); ++e) {
+    const WallEntry& w = wall_entries[e];
+    if (w.wall >= walls_.size()) {
+      r.fail("sim.wall_entries", "entry " + std::to_string(e) + " names wall " +
+                                     std::to_string(w.wall) + "; the set-up has " +
+                                     std::to_string(walls_.size()));
+    }
+    bool ok = detail::finite(w.force) && detail::finite(w.torque) && std::isfinite(w.power);
+    for (int k = 0; k < 3; ++k)
+      ok = ok && std::isfinite(w.history.shear[k]) && std::isfinite(w.history.roll[k]);
+    if (!ok) {
+      r.fail("sim.wall_entries", "entry " + std::to_string(e) +
+                                     " holds a value that is not finite (history, force, torque "
+                                     "or power)");
+    }
+  }
+  for (std::size_t w = 0; w < wall_loads.size(); ++w) {
+    const WallLoad& l = wall_loads[w];
+    if (!detail::finite(l.force) || !detail::finite(l.torque) || !std::isfinite(l.power) ||
+        l.contacts > wall_entries.size()) {
+      r.fail("sim.wall_loads", "the load of wall " + std::to_string(w) + " (force " +
+                                   detail::fmt(l.force) + " N, torque " + detail::fmt(l.torque) +
+                                   " N m, power " + detail::num(l.power) + " W, " +
+                                   std::to_string(l.contacts) +
+                                   " contacts) is not finite or counts more contacts than the " +
+                                   std::to_string(wall_entries.size()) + " entries");
+    }
+  }
+  // Each wall checks its own state; the engine names the file and the section.
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const std::string name = "sim.wall." + std::to_string(w);
+    const std::string& bytes = r.bytes(name);
+    try {
+      walls_[w]->check_state(bytes);
+    } catch (const InputError& e) {
+      r.fail(name, e.what());
+    }
+  }
+  // The neighbour list, last: it checks its sections against the particles and moves them
+  // in only when they pass.
   nl_.set_rolling_history(model_.rolling() == RollingKind::epsd);
   nl_.set_periodic_z(settings_.periodic_z);
-  nl_.restore_state(f, n);
-  get_raw(f, "sim.wall_offsets", wall_offsets_);
-  get_raw(f, "sim.wall_entries", wall_entries_);
-  get_raw(f, "sim.wall_count", wall_count_);
-  get_raw(f, "sim.wall_loads", wall_loads_);
-  if (wall_offsets_.size() != n + 1 || wall_offsets_.back() != wall_entries_.size() ||
-      wall_loads_.size() != walls_.size()) {
-    throw InputError("checkpoint: the wall contact history does not match");
-  }
-  for (const auto& e : wall_entries_) {
-    if (e.wall >= walls_.size()) throw InputError("checkpoint: wall history names no wall");
-  }
+  nl_.restore_state(f, p, bounds);
+
+  // Everything passed: move it in.
+  model_.init(materials_);
+  p_ = std::move(p);
+  index_of_id_ = std::move(index_of_id);
+  wall_offsets_ = std::move(wall_offsets);
+  wall_entries_ = std::move(wall_entries);
+  wall_count_ = std::move(wall_count);
+  wall_loads_ = std::move(wall_loads);
+  dt_ = dt;
+  rayleigh_time_ = rayleigh_time;
+  skin_ = skin;
+  time_ = time;
+  step_ = step;
+  pair_contacts_ = pair_contacts;
+  rebuilds_ = rebuilds;
+  reorders_ = reorders;
+  rebuilds_since_reorder_ = rebuilds_since_reorder;
+  rebuild_requested_ = rebuild_requested;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     walls_[w]->restore_state(f.get("sim.wall." + std::to_string(w)));
   update_wall_reach();

@@ -142,7 +142,7 @@ struct Simulation::Impl {
 
   // --- checkpoints (simulation_checkpoint.cpp) -------------------------------------------
   void save_state(io::CheckpointFile& file) const;
-  void restore_state(const io::CheckpointFile& file);
+  void restore_state(const io::CheckpointFile& file, const StateBounds& bounds);
 
   Simulation& self_;  // what the hook is handed
   SimulationSettings settings_;

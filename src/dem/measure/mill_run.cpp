@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "dem/engine/state_bytes.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/csv.hpp"
@@ -351,17 +352,36 @@ void MillRun::save(io::CheckpointFile& f, const std::string& prefix) const {
 }
 
 void MillRun::restore(const io::CheckpointFile& f, const std::string& prefix) {
-  mill_->restore_state(f);
-  series_.restore(f, prefix + ".series");
-  window_.restore(f, prefix + ".window");
-  spectra_.restore(f, prefix + ".spectra", mill_->simulation().materials());
-  averaging_ = f.get_u64(prefix + ".loop.averaging") != 0;
-  steady_ = f.get_u64(prefix + ".loop.steady") != 0;
-  steady_since_s_ = f.get_f64(prefix + ".loop.steady_since_s");
-  average_start_s_ = f.get_f64(prefix + ".loop.average_start_s");
+  // The protocol's state is read and checked before the mill restores its own (which checks
+  // the rest), and moved in after: a refused file leaves the run as it was.
+  const detail::StateReader r(f);
+  const double engine_time = r.f64_at_least("sim.time", 0.0, " s");
+  const double t0 = r.f64_in("mill.t0", 0.0, engine_time, " s");
+  const double latest = engine_time - t0;  // the mill's time since the start of rotation
+  const auto bins = static_cast<std::size_t>(probes_.zone.bins);
+  ProbeAccumulator series(bins), window(bins);
+  series.restore(f, prefix + ".series", probes_.profile_bins(), latest);
+  window.restore(f, prefix + ".window", probes_.profile_bins(), latest);
+  ImpactSpectra spectra(probes_);
+  spectra.restore(f, prefix + ".spectra", mill_->simulation().materials());
+  const bool averaging = r.flag(prefix + ".loop.averaging");
+  const bool steady = r.flag(prefix + ".loop.steady");
+  const double steady_since_s = r.f64_in(prefix + ".loop.steady_since_s", 0.0, latest, " s");
+  const double average_start_s = r.f64_in(prefix + ".loop.average_start_s", 0.0, latest, " s");
   // Checkpoints written before warm restarts existed have no protocol start: 0.
-  protocol_start_s_ =
-      f.has(prefix + ".loop.protocol_start_s") ? f.get_f64(prefix + ".loop.protocol_start_s") : 0.0;
+  const double protocol_start_s =
+      r.has(prefix + ".loop.protocol_start_s")
+          ? r.f64_in(prefix + ".loop.protocol_start_s", 0.0, latest, " s")
+          : 0.0;
+  mill_->restore_state(f);
+  series_ = std::move(series);
+  window_ = std::move(window);
+  spectra_ = std::move(spectra);
+  averaging_ = averaging;
+  steady_ = steady;
+  steady_since_s_ = steady_since_s;
+  average_start_s_ = average_start_s;
+  protocol_start_s_ = protocol_start_s;
   if (protocol_start_s_ > 0.0) schedule_end_s_ = protocol_start_s_;
   // The detector's floor needs the charge mass (restored with the fill report), and the
   // detector is a function of the samples: feed it those of the current protocol again.

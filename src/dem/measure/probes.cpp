@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <tuple>
 
+#include "dem/engine/state_bytes.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/config.hpp"
 #include "sagmill/io/error.hpp"
@@ -131,6 +133,10 @@ std::vector<double> ProbeSample::values() const {
           com_radius_m};
 }
 
+std::size_t ProbeSettings::profile_bins() const {
+  return static_cast<std::size_t>(std::lround(360.0 / profile_bin_deg));
+}
+
 int ProbeSettings::smooth_bins() const {
   return std::max(1, static_cast<int>(std::lround(profile_smooth_deg / profile_bin_deg)));
 }
@@ -180,7 +186,7 @@ ProbeSample sample_probes(const Simulation& sim, const ProbeSettings& s, const D
   out.drum = drum;
   out.nz_bins_all.assign(static_cast<std::size_t>(s.zone.bins), 0.0);
   out.nz_bins_free.assign(static_cast<std::size_t>(s.zone.bins), 0.0);
-  const auto nbins = static_cast<std::size_t>(std::lround(360.0 / s.profile_bin_deg));
+  const std::size_t nbins = s.profile_bins();
   std::vector<double> band(nbins, 0.0);
   double ke = 0.0, mass = 0.0, mx = 0.0, my = 0.0;
   std::size_t free = 0, carried = 0;
@@ -264,9 +270,17 @@ std::vector<double> histogram_state(const LogHistogram& h) {
   return v;
 }
 
-// Re-adds the counts at each bin's geometric centre (which falls in that bin).
-void restore_histogram(LogHistogram& h, const std::vector<double>& v) {
-  if (v.size() != h.bins() + 2) throw InputError("checkpoint: collision spectrum size differs");
+// Re-adds the counts at each bin's geometric centre (which falls in that bin); a count is
+// finite and >= 0 (`r`, `name`: the section, for messages).
+void restore_histogram(const detail::StateReader& r, const std::string& name, LogHistogram& h) {
+  std::vector<double> v;
+  r.array(name, v, h.bins() + 2, "the configured impact_bins + 2 (under- and overflow)");
+  for (std::size_t b = 0; b < v.size(); ++b) {
+    if (!(std::isfinite(v[b]) && v[b] >= 0.0)) {
+      r.fail(name, "bin " + std::to_string(b) + " counts " + detail::num(v[b]) +
+                       "; a count must be finite and >= 0");
+    }
+  }
   for (std::size_t b = 0; b < h.bins(); ++b) {
     if (v[b] != 0.0) h.add(std::sqrt(h.lower_edge(b) * h.upper_edge(b)), v[b]);
   }
@@ -296,25 +310,51 @@ void ImpactSpectra::save(io::CheckpointFile& f, const std::string& prefix) const
 
 void ImpactSpectra::restore(const io::CheckpointFile& f, const std::string& prefix,
                             const MaterialTable& mats) {
-  pairs_.clear();
-  const auto keys = f.get_array<std::int64_t>(prefix + ".keys");
-  const auto sums = f.get_array<double>(prefix + ".sums");
-  if (keys.size() % 3 != 0 || sums.size() != keys.size()) {
-    throw InputError("checkpoint: collision spectra are inconsistent");
+  // Read into spectra of their own, moved in once all passed.
+  const detail::StateReader r(f);
+  ImpactSpectra in(settings_);
+  std::vector<std::int64_t> keys;
+  std::vector<double> sums;
+  // One key per material pair and wall flag at most.
+  const std::size_t max_pairs = 2 * mats.size() * mats.size();
+  r.array_at_most(prefix + ".keys", keys, 3 * max_pairs,
+                  "3 per pair; the set-up's " + std::to_string(mats.size()) + " materials make " +
+                      std::to_string(max_pairs) + " pairs at most");
+  if (keys.size() % 3 != 0) {
+    r.fail(prefix + ".keys", "holds " + std::to_string(keys.size()) + " values, not 3 per pair");
   }
+  r.array(prefix + ".sums", sums, keys.size(), "3 per pair of " + prefix + ".keys");
   for (std::size_t q = 0; q < keys.size() / 3; ++q) {
-    const auto a = static_cast<int>(keys[3 * q]), b = static_cast<int>(keys[3 * q + 1]);
-    if (a < 0 || b < 0 || static_cast<std::size_t>(std::max(a, b)) >= mats.size()) {
-      throw InputError("checkpoint: collision spectrum of an unknown material");
+    const std::int64_t a = keys[3 * q], b = keys[3 * q + 1], wall = keys[3 * q + 2];
+    const auto nm = static_cast<std::int64_t>(mats.size());
+    // A pair of particles is keyed with a <= b (pair() orders them): another order would
+    // be a second key of the same pair.
+    if (a < 0 || b < 0 || a >= nm || b >= nm || wall < 0 || wall > 1 || (wall == 0 && b < a)) {
+      r.fail(prefix + ".keys", "pair " + std::to_string(q) + " is (" + std::to_string(a) + ", " +
+                                   std::to_string(b) + ", wall " + std::to_string(wall) +
+                                   "); materials are 0 to " + std::to_string(nm - 1) +
+                                   ", a <= b between particles, the wall flag 0 or 1");
     }
-    Pair& p = pair(a, b, keys[3 * q + 2] != 0, mats);
+    if (in.pairs_.count(std::make_tuple(static_cast<int>(a), static_cast<int>(b),
+                                        static_cast<int>(wall))) != 0) {
+      r.fail(prefix + ".keys", "pair " + std::to_string(q) + " repeats an earlier pair");
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (!(std::isfinite(sums[3 * q + k]) && sums[3 * q + k] >= 0.0)) {
+        r.fail(prefix + ".sums", "pair " + std::to_string(q) + " sums " +
+                                     detail::num(sums[3 * q + k]) +
+                                     "; impacts and energies are finite and >= 0");
+      }
+    }
+    Pair& p = in.pair(static_cast<int>(a), static_cast<int>(b), wall != 0, mats);
     const std::string tag = prefix + "." + std::to_string(q);
-    restore_histogram(p.impact, f.get_array<double>(tag + ".impact"));
-    restore_histogram(p.dissipated, f.get_array<double>(tag + ".dissipated"));
+    restore_histogram(r, tag + ".impact", p.impact);
+    restore_histogram(r, tag + ".dissipated", p.dissipated);
     p.impacts = sums[3 * q];
     p.impact_energy_j = sums[3 * q + 1];
     p.dissipated_energy_j = sums[3 * q + 2];
   }
+  pairs_.swap(in.pairs_);
 }
 
 // --- accumulator ----------------------------------------------------------------------------
@@ -422,25 +462,64 @@ void ProbeAccumulator::save(io::CheckpointFile& f, const std::string& prefix) co
   }
 }
 
-void ProbeAccumulator::restore(const io::CheckpointFile& f, const std::string& prefix) {
-  clear();
-  bins_ = f.get_u64(prefix + ".bins");
-  time_ = f.get_array<double>(prefix + ".time");
-  band_sum_ = f.get_array<double>(prefix + ".band_sum");
-  if (time_.empty()) return;
-  const std::size_t ncol = ProbeSample::columns().size();
-  columns_.resize(ncol);
-  bins_all_.resize(bins_);
-  bins_free_.resize(bins_);
-  auto check = [&](const std::vector<double>& v) {
-    if (v.size() != time_.size()) throw InputError("checkpoint: probe samples are inconsistent");
-  };
-  for (std::size_t c = 0; c < ncol; ++c)
-    check(columns_[c] = f.get_array<double>(prefix + ".col." + std::to_string(c)));
-  for (std::size_t b = 0; b < bins_; ++b) {
-    check(bins_all_[b] = f.get_array<double>(prefix + ".all." + std::to_string(b)));
-    check(bins_free_[b] = f.get_array<double>(prefix + ".free." + std::to_string(b)));
+void ProbeAccumulator::restore(const io::CheckpointFile& f, const std::string& prefix,
+                               std::size_t profile_bins, double latest_time_s) {
+  // Read into an accumulator of its own, moved in once all passed; every series is as long
+  // as its section holds, and all are as long as the times.
+  const detail::StateReader r(f);
+  const std::uint64_t bins = r.u64(prefix + ".bins");
+  if (bins != bins_) {
+    r.fail(prefix + ".bins", std::to_string(bins) +
+                                 " dropping-zone bins; the configured zone has " +
+                                 std::to_string(bins_));
   }
+  ProbeAccumulator in(bins_);
+  r.array(prefix + ".time", in.time_);
+  const std::size_t samples = in.time_.size();
+  for (std::size_t k = 0; k < samples; ++k) {
+    const double t = in.time_[k];
+    if (!(t >= 0.0 && t <= latest_time_s && (k == 0 || t >= in.time_[k - 1]))) {
+      r.fail(prefix + ".time", "sample " + std::to_string(k) + " is at " + detail::num(t) +
+                                   " s; times lie in [0, " + detail::num(latest_time_s) +
+                                   "] s (the state's time) and never decrease");
+    }
+  }
+  const std::size_t nband = r.count<double>(prefix + ".band_sum");
+  if (nband != 0) {
+    r.array(prefix + ".band_sum", in.band_sum_, profile_bins,
+            "none, or one per bin of the charge profile (360 / profile_bin_deg)");
+  }
+  auto finite = [&](const std::string& name, const std::vector<double>& v) {
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (!std::isfinite(v[k])) {
+        r.fail(name,
+               "sample " + std::to_string(k) + " is " + detail::num(v[k]) + "; samples are finite");
+      }
+    }
+  };
+  finite(prefix + ".band_sum", in.band_sum_);
+  if (samples > 0) {
+    const std::string per_sample = "one per sample of " + prefix + ".time";
+    const std::size_t ncol = ProbeSample::columns().size();
+    in.columns_.resize(ncol);
+    in.bins_all_.resize(bins_);
+    in.bins_free_.resize(bins_);
+    auto read = [&](const std::string& name, std::vector<double>& v) {
+      r.array(name, v, samples, per_sample);
+      finite(name, v);
+    };
+    for (std::size_t c = 0; c < ncol; ++c)
+      read(prefix + ".col." + std::to_string(c), in.columns_[c]);
+    // Column 0 is the time again (what the steady-state test is fed on a restore).
+    if (std::memcmp(in.columns_[0].data(), in.time_.data(), samples * sizeof(double)) != 0) {
+      r.fail(prefix + ".col.0", "the times of column t_s differ from " + prefix + ".time");
+    }
+    for (std::size_t b = 0; b < bins_; ++b) {
+      read(prefix + ".all." + std::to_string(b), in.bins_all_[b]);
+      read(prefix + ".free." + std::to_string(b), in.bins_free_[b]);
+    }
+  }
+  *this = std::move(in);
 }
 
 }  // namespace sagmill::dem

@@ -32,6 +32,8 @@ class CylinderWall : public Wall {
   /// the field.
   std::string save_state() const override;
   void restore_state(const std::string& bytes) override;
+  /// InputError unless `bytes` are one ω, finite.
+  void check_state(const std::string& bytes) const override;
 
   const DrumMotion& motion() const { return *motion_; }
   double radius() const { return radius_; }

@@ -76,6 +76,10 @@ class MeshDrumWall : public Wall {
   /// back: the motion's owner restores the motion.
   std::string save_state() const override;
   void restore_state(const std::string& bytes) override;
+  /// InputError unless `bytes` hold a pose of finite numbers and a cache whose offsets rise
+  /// from 0 to its id count, whose ids name triangles of this mesh (each once per sphere) and
+  /// whose centres (near the mesh), reaches and distances are finite.
+  void check_state(const std::string& bytes) const override;
 
   const TriangleMesh& mesh() const { return *mesh_; }
   const MeshFeatures& features() const { return *features_; }
@@ -128,6 +132,9 @@ class MeshDrumWall : public Wall {
     std::vector<float> dist;
   };
   std::vector<BlockCache> block_;
+  // A checkpoint's pose and cache, read and checked (check_state), then moved in.
+  struct SavedCache;
+  SavedCache read_state(const std::string& bytes) const;
   // Orders a sphere's fresh cache by distance (ties by id) and appends it.
   static void append_by_distance(const std::vector<std::uint32_t>& ids,
                                  const std::vector<double>& dist,

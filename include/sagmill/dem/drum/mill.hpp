@@ -269,9 +269,16 @@ class Mill {
 
   /// Checkpoints (defined in mill_checkpoint.cpp): the engine state plus the mill's own
   /// (drum motion, rotation start, fill report, counters) as sections "sim.*" and
-  /// "mill.*". restore_state() goes into a Mill built from the same spec, not filled.
+  /// "mill.*". restore_state() goes into a Mill built from the same spec, not filled. The
+  /// file is untrusted input: the mill checks its own sections (the charge and fill method
+  /// of this spec, times that are finite and consistent with the engine's) and the engine
+  /// the rest, every particle within state_bounds(); InputError naming the file, section,
+  /// value and bound, and a refused file leaves the mill as it was.
   void save_state(io::CheckpointFile& file) const;
   void restore_state(const io::CheckpointFile& file);
+  /// Where a restored particle may be: the drum's bounding box enlarged by its largest
+  /// side (StateBounds' default speed limit).
+  StateBounds state_bounds() const;
 
  private:
   // mill.cpp: the drum walls, the hook, the start of rotation.

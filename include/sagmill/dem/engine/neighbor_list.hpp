@@ -14,6 +14,7 @@
 #include "sagmill/dem/engine/huge_page_allocator.hpp"
 #include "sagmill/dem/engine/particles.hpp"
 #include "sagmill/dem/engine/periodic_z.hpp"
+#include "sagmill/dem/engine/state_bounds.hpp"
 
 namespace sagmill::io {
 class CheckpointFile;
@@ -125,10 +126,15 @@ class NeighborList {
   /// Adds the list, its pair history and the reference positions to `file` as sections
   /// "sim.nl.*" (the derived reaction index is not saved).
   void save_state(io::CheckpointFile& file) const;
-  /// Restores what save_state wrote, for `particles` particles, and rebuilds the reaction
-  /// index; set_rolling_history and set_periodic_z first, as for a build. InputError when
-  /// the sections do not make a list of that many particles.
-  void restore_state(const io::CheckpointFile& file, std::size_t particles);
+  /// Restores what save_state wrote for `particles` (a restored state, already checked:
+  /// the pairs are checked against their count and stable ids) and rebuilds the reaction
+  /// index; set_rolling_history and set_periodic_z first, as for a build. The sections are
+  /// untrusted input: InputError (naming the file, section, value and bound) unless the
+  /// offsets rise from 0 to the slot count, every partner is another particle with a larger
+  /// stable id, each owner's partners ascend by id, the histories are finite and the
+  /// reference positions lie in `bounds`. A refused state leaves the list as it was.
+  void restore_state(const io::CheckpointFile& file, const ParticleData& particles,
+                     const StateBounds& bounds);
 
  private:
   // The grid of one build: bounding box (z: the period when periodic), cell counts per
@@ -155,9 +161,6 @@ class NeighborList {
   void merge_history(std::size_t n, const std::vector<std::uint32_t>& order,
                      const std::vector<std::uint64_t>& old_ids);
   void release_build_buffers();
-  // Calls f(section name, array) for every saved array (neighbor_list_checkpoint.cpp).
-  template <class Self, class F>
-  static void visit_arrays(Self& nl, F&& f);
 
   bool rolling_history_ = false;
   bool keep_build_buffers_ = false;

@@ -16,6 +16,7 @@
 #include "sagmill/dem/engine/parallel_threshold.hpp"
 #include "sagmill/dem/engine/particles.hpp"
 #include "sagmill/dem/engine/periodic_z.hpp"
+#include "sagmill/dem/engine/state_bounds.hpp"
 #include "sagmill/dem/engine/wall.hpp"
 #include "sagmill/dem/vec3.hpp"
 
@@ -171,8 +172,15 @@ class Simulation {
   void save_state(io::CheckpointFile& file) const;
   /// Restores a state written by save_state into a Simulation built with the same
   /// settings, materials and walls (in the same order) but no particles; the run then
-  /// continues bit-identically. InputError when the file does not match this set-up.
-  void restore_state(const io::CheckpointFile& file);
+  /// continues bit-identically. The file is untrusted input: InputError (naming the file,
+  /// the section, the value and the bound) when it does not match this set-up or any part
+  /// of the state is inconsistent or unphysical — a count beyond what its section holds,
+  /// an index out of range, neighbour offsets that decrease, a radius, mass or inertia that
+  /// no sphere has, a particle outside `bounds` or faster than its speed limit, a time step
+  /// above the stability limit, a wall state its wall refuses (Wall::check_state). The whole
+  /// state is checked before anything changes: a refused file leaves the simulation as it
+  /// was.
+  void restore_state(const io::CheckpointFile& file, const StateBounds& bounds = StateBounds{});
 
  private:
   /// The state and the passes (src/dem/engine/simulation_impl.hpp).

@@ -60,6 +60,12 @@ class Wall {
   /// into a wall constructed the same way. Walls without state keep the defaults.
   virtual std::string save_state() const { return {}; }
   virtual void restore_state(const std::string& /*bytes*/) {}
+  /// Checks bytes for restore_state as untrusted input (a checkpoint) without changing the
+  /// wall: InputError saying which field is wrong, its value and the bound (the engine adds
+  /// the file and the section). The engine checks every wall's bytes before it restores
+  /// anything, so that a refused checkpoint leaves the walls as they were; restore_state of
+  /// bytes that passed must not throw.
+  virtual void check_state(const std::string& /*bytes*/) const {}
 };
 
 }  // namespace sagmill::dem

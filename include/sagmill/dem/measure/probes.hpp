@@ -70,6 +70,8 @@ struct ProbeSettings {
   /// Box-filter width of the profile (deg); 0: one bin; sag_dem sets -1 to the lifter spacing.
   double profile_smooth_deg = 0.0;
   int smooth_bins() const;
+  /// Angular bins of the charge profile: 360 / profile_bin_deg, rounded.
+  std::size_t profile_bins() const;
   double impact_energy_min_j = 1e-6;  ///< log-binned collision spectra
   double impact_energy_max_j = 1e4;
   int impact_bins = 50;
@@ -141,6 +143,9 @@ class ImpactSpectra {
   /// Keyed by (material a ≤ b, wall flag).
   const std::map<std::tuple<int, int, int>, Pair>& pairs() const { return pairs_; }
   void save(io::CheckpointFile& f, const std::string& prefix) const;
+  /// Untrusted input: InputError naming the file, section, value and bound unless every
+  /// pair names materials of `materials` once and every count and sum is finite and >= 0.
+  /// A refused file leaves the spectra as they were.
   void restore(const io::CheckpointFile& f, const std::string& prefix,
                const MaterialTable& materials);
 
@@ -170,7 +175,12 @@ class ProbeAccumulator {
   ProbeAccumulator tail(double t_from) const;
   void clear();
   void save(io::CheckpointFile& f, const std::string& prefix) const;
-  void restore(const io::CheckpointFile& f, const std::string& prefix);
+  /// Untrusted input: InputError naming the file, section, value and bound unless the zone
+  /// has this accumulator's bins, the profile sum none or `profile_bins`, every series one
+  /// finite value per sample and the times never decrease and lie in [0, latest_time_s].
+  /// A refused file leaves the accumulator as it was.
+  void restore(const io::CheckpointFile& f, const std::string& prefix, std::size_t profile_bins,
+               double latest_time_s);
 
  private:
   std::size_t column_index(const std::string& name) const;
