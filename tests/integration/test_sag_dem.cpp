@@ -326,6 +326,59 @@ TEST(SagDem, ACorruptOrForeignCheckpointIsRefused) {
   EXPECT_FALSE(fs::exists(dir / "x"));
 }
 
+// Issue 18, defect 3: a checkpoint with a valid checksum but a crafted engine state (here
+// neighbour offsets that decrease, which crashed both verbs with SIGSEGV) is refused by
+// resume and report with exit code 2 and a message naming the file, the section and the
+// values; a loop time far below 0 (resume would add intervals for ever) likewise.
+TEST(SagDem, ACraftedCheckpointWithAValidChecksumIsRefusedByResumeAndReport) {
+  TempDir dir;
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg,
+      replaced(small_config("[output]\nvtk = false\npng = false\ncheckpoint_interval_s = 0.3\n"),
+               "max_time_s = 2.5\naverage_s = 1.0", "max_time_s = 0.6\naverage_s = 0.3"));
+  auto a = run_command(dem("run " + cfg.string() + " --out " + (dir / "a").string() + " --quiet"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto good = sagmill::io::CheckpointFile::read(dir / "a" / "checkpoint.sgck");
+  auto crafted = [&](const std::string& section, const std::string& bytes) {
+    sagmill::io::CheckpointFile f;
+    for (const auto& name : good.names())
+      f.put(name, name == section ? bytes : good.get(name));
+    return f;
+  };
+  auto offsets = good.get_array<std::uint32_t>("sim.nl.offsets");
+  ASSERT_GT(offsets.size(), 10u);
+  std::size_t i = 1;
+  while (i + 1 < offsets.size() && !(offsets[i] > 0 && offsets[i + 1] > offsets[i]))
+    ++i;
+  ASSERT_LT(i + 1, offsets.size());
+  offsets[i] = offsets[i + 1] + 1;
+  const fs::path bad = dir / "bad" / "checkpoint.sgck";
+  fs::create_directories(bad.parent_path());
+  crafted("sim.nl.offsets", std::string(reinterpret_cast<const char*>(offsets.data()),
+                                        offsets.size() * sizeof(std::uint32_t)))
+      .write(bad);
+  for (const std::string verb : {"resume", "report"}) {
+    const auto r = run_command(dem(verb + " " + bad.string() + " --out " + (dir / "x").string()));
+    EXPECT_EQ(r.exit_code, 2) << verb << ": " << r.err;
+    EXPECT_NE(r.err.find(bad.string()), std::string::npos) << verb << ": " << r.err;
+    EXPECT_NE(r.err.find("section 'sim.nl.offsets'"), std::string::npos) << verb << ": " << r.err;
+    EXPECT_NE(
+        r.err.find("entry " + std::to_string(i + 1) + " is " + std::to_string(offsets[i + 1])),
+        std::string::npos)
+        << verb << ": " << r.err;
+    EXPECT_NE(r.err.find("must not decrease"), std::string::npos) << verb << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "x")) << verb;
+  }
+  const double far = -1e300;
+  crafted("app.loop.next_vtk_s", std::string(reinterpret_cast<const char*>(&far), sizeof far))
+      .write(bad);
+  const auto r = run_command(dem("resume " + bad.string() + " --quiet"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("section 'app.loop.next_vtk_s'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("-1e+300 s"), std::string::npos) << r.err;
+}
+
 TEST(SagDem, UnknownKeyIsRefusedWithTheNearestKnownOneAndNothingIsWritten) {
   TempDir dir;
   const fs::path cfg = dir / "bad.toml";
