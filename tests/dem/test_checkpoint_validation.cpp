@@ -261,6 +261,20 @@ TEST(CheckpointValidation, AParticleFarOutsideTheDrumIsRefused) {
              {"section 'sim.p.vx/vy/vz'", "particle 2", "moves at 3", "the limit is 10000 m/s"});
 }
 
+// fuzz_checkpoint's first finding: a finite but huge force (2.7e142 N) passed, and the first
+// half kick flung the particle beyond any grid the neighbour list could index.
+TEST(CheckpointValidation, AForceOrTorqueThatWouldKickBeyondTheSpeedLimitIsRefused) {
+  auto fz = good().get_array<double>("sim.p.fz");
+  fz[3] = 2.742447821554476e+142;
+  expect_all(refused(with("sim.p.fz", bytes_of(fz))),
+             {"section 'sim.p.fx/fy/fz/tx/ty/tz'", "particle 3", "2.74245e+142",
+              "half a time step would change its speed by", "the limit is 10000 m/s"});
+  auto tx = good().get_array<double>("sim.p.tx");
+  tx[5] = 1e30;
+  expect_all(refused(with("sim.p.tx", bytes_of(tx))),
+             {"section 'sim.p.fx/fy/fz/tx/ty/tz'", "particle 5", "its surface speed by"});
+}
+
 TEST(CheckpointValidation, ANegativeOrNanTimeIsRefused) {
   for (const double bad : {-1.0, std::numeric_limits<double>::quiet_NaN()}) {
     expect_all(refused(with("sim.time", bytes_of_f64(bad))),

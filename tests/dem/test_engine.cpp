@@ -198,6 +198,32 @@ TEST(NeighborList, MatchesBruteForce) {
   }
 }
 
+// A particle flung absurdly far (fuzz_checkpoint's first finding: 2.7e142 m after a
+// crafted force) made the cell count per axis a double beyond a long, whose conversion is
+// undefined (in practice a negative count): the count is capped before the conversion and
+// the grid coarsens as for any sparse cloud; spread beyond what a double holds is a
+// SimulationError.
+TEST(NeighborList, ParticlesFarApartStillGetAGridAndTheirPairs) {
+  for (const double far : {1e18, 1e140, 1e300}) {
+    SCOPED_TRACE(far);
+    ParticleData p;
+    p.push_back({0.0, 0.0, 0.0}, {}, {}, 0.02, 1.0, 1.0, 0, 0);
+    p.push_back({0.03, 0.0, 0.0}, {}, {}, 0.02, 1.0, 1.0, 0, 1);
+    p.push_back({far, -far, 0.5 * far}, {}, {}, 0.02, 1.0, 1.0, 0, 2);
+    NeighborList nl;
+    std::vector<std::uint32_t> order;
+    nl.build(p, 0.005, false, order);
+    ASSERT_EQ(nl.pair_count(), 1u);
+    EXPECT_EQ(nl.neighbors()[0], 1u);
+  }
+  ParticleData p;
+  p.push_back({-1e308, 0.0, 0.0}, {}, {}, 0.02, 1.0, 1.0, 0, 0);
+  p.push_back({1e308, 0.0, 0.0}, {}, {}, 0.02, 1.0, 1.0, 0, 1);
+  NeighborList nl;
+  std::vector<std::uint32_t> order;
+  EXPECT_THROW(nl.build(p, 0.005, false, order), SimulationError);
+}
+
 // Histories keyed by stable ids survive a rebuild with reordering.
 TEST(NeighborList, HistoryFollowsStableIdsAcrossReorder) {
   ParticleData p;

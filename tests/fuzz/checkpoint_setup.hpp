@@ -1,17 +1,24 @@
 #pragma once
 // The fixed set-up of the checkpoint fuzz target (fuzz_checkpoint.cpp): a tiny turning mill
-// (Φ0.5 × 0.1 m, 24 shell segments, 4 lifters, 20 ore spheres of 40 mm, EPSD rolling so that
-// every section of the engine state is present), its probes and protocol. Its seed corpus
-// (tests/fuzz/checkpoint/) holds checkpoints of this run, written by the target itself
-// (SAGMILL_FUZZ_WRITE_SEEDS, tests/fuzz/README.md), and the ordinary suite checks that they
-// still restore (tests/dem/test_checkpoint_seeds.cpp), so a change of the state format that
-// would leave the fuzzer only the refusals shows up there.
+// (Φ0.5 × 0.1 m, 12 ore spheres of 40 mm, EPSD rolling so that every section of the engine
+// state is present), its probes and protocol. The run's drum is the analytic cylinder with
+// its two end plates (three walls), built anew after every accepted restore in about a
+// millisecond; the drum mesh (24 shell segments, 4 lifters) costs a second under ASan (its
+// BVH's distance field), so its wall is built once and fuzzed on its own: each seed carries
+// the mesh wall's state of the same run with the mesh drum in section kMeshWallSection.
+//
+// The seed corpus (tests/fuzz/checkpoint/) holds checkpoints of this run, written by the
+// target itself (SAGMILL_FUZZ_WRITE_SEEDS, tests/fuzz/README.md), and the ordinary suite
+// checks that they still restore (tests/dem/test_checkpoint_seeds.cpp), so a change of the
+// state format that would leave the fuzzer only the refusals shows up there.
 #include <cstdint>
 #include <cstring>
 #include <memory>
 #include <string>
 
 #include "sagmill/dem/contact/material.hpp"
+#include "sagmill/dem/drum/drum_mesh.hpp"
+#include "sagmill/dem/drum/mesh_drum_wall.hpp"
 #include "sagmill/dem/drum/mill.hpp"
 #include "sagmill/dem/measure/mill_run.hpp"
 #include "sagmill/dem/measure/probes.hpp"
@@ -21,9 +28,14 @@ namespace sagmill::fuzz {
 
 /// The prefix of the run's own sections in the seeds ("run.series", "run.loop.*", ...).
 inline constexpr const char* kCheckpointPrefix = "run";
+/// The section of a seed that holds the drum mesh wall's state.
+inline constexpr const char* kMeshWallSection = "fuzz.mesh_wall";
 
-inline dem::MillSpec checkpoint_mill() {
+/// `wall_type`: "cylinder" (the fuzzed run) or "mesh" (the run whose mesh wall state the
+/// seeds carry).
+inline dem::MillSpec checkpoint_mill(const std::string& wall_type = "cylinder") {
   dem::MillSpec s;
+  s.wall_type = wall_type;
   s.drum.diameter_m = 0.5;
   s.drum.length_m = 0.1;
   s.drum.shell_segments = 24;
@@ -31,7 +43,7 @@ inline dem::MillSpec checkpoint_mill() {
   s.drum.lifters.count = 4;
   s.drum.lifters.height_m = 0.03;
   s.drum.lifters.top_width_m = 0.03;
-  s.charge.ore_count = 20;
+  s.charge.ore_count = 12;
   s.charge.ore_diameter_m = 0.04;
   s.charge.seed = 3;
   s.charge.settle_max_time_s = 1.0;
@@ -63,18 +75,27 @@ inline dem::ProbeSettings checkpoint_probes() {
 
 inline dem::RunProtocol checkpoint_protocol() {
   dem::RunProtocol p;
-  p.max_time_s = 0.3;
-  p.average_s = 0.1;
-  p.sample_interval_s = 0.005;
-  p.steady.window_s = 0.05;
+  p.max_time_s = 0.2;
+  p.average_s = 0.06;
+  p.sample_interval_s = 0.01;
+  p.steady.window_s = 0.03;
   p.steady.windows = 3;
   p.steady.relative_tolerance = 0.5;
   return p;
 }
 
-inline std::unique_ptr<dem::MillRun> checkpoint_run() {
-  return std::make_unique<dem::MillRun>(checkpoint_mill(), checkpoint_probes(),
+inline std::unique_ptr<dem::MillRun> checkpoint_run(const std::string& wall_type = "cylinder") {
+  return std::make_unique<dem::MillRun>(checkpoint_mill(wall_type), checkpoint_probes(),
                                         checkpoint_protocol());
+}
+
+/// A drum mesh wall as the mesh run's Mill builds it (at rest: its motion is `motion`).
+inline std::unique_ptr<dem::MeshDrumWall> checkpoint_mesh_wall(
+    std::shared_ptr<const dem::DrumMotion> motion) {
+  const dem::MillSpec spec = checkpoint_mill("mesh");
+  return std::make_unique<dem::MeshDrumWall>(dem::generate_drum_mesh(dem::simulated_drum(spec)),
+                                             std::move(motion),
+                                             spec.materials.id(spec.liner_material));
 }
 
 /// Writes a valid payload length and checksum into the header of `bytes` (when it has one):

@@ -1,15 +1,18 @@
 // libFuzzer target: a checkpoint (sag_dem's checkpoint.sgck container) through
 // io::CheckpointFile::parse and dem::MillRun::restore (the run's series, window and spectra,
-// the mill's sections, the engine's particles, neighbour list, wall history and the mesh
-// wall's cache), from memory, into the tiny mill of checkpoint_setup.hpp. The input's header
-// gets a valid payload length and checksum first (stamp_checksum): what is fuzzed is a
-// crafted file that passes them, the case the restore's own checks are for.
+// the mill's sections, the engine's particles, neighbour list, wall history and walls), from
+// memory, into the tiny mill of checkpoint_setup.hpp; and the drum mesh wall's state (the
+// seed's section kMeshWallSection) through MeshDrumWall::check_state and restore_state of a
+// mesh wall built once. The input's header gets a valid payload length and checksum first
+// (stamp_checksum): what is fuzzed is a crafted file that passes them, the case the
+// restore's own checks are for.
 //
 // Bad input must end as a sagmill::InputError that leaves the run as it was (not filled, no
 // particles, no samples). An accepted state must be usable: the round trip of the container
-// is exact, and a sample interval of stepping, the results and the summary's JSON run, where
-// only a SimulationError (a state that is valid but unstable: the run fails, exit 1) may
-// stop them. Anything else is a finding. tests/fuzz/README.md.
+// is exact; a sample interval of stepping, the results and the summary's JSON run, where
+// only a SimulationError (a state that is valid but unstable: the run fails, exit 1) may stop
+// them; an accepted mesh-wall state restores without an error and its cache serves contact
+// queries and a rebuild. Anything else is a finding. tests/fuzz/README.md.
 //
 // With SAGMILL_FUZZ_WRITE_SEEDS=DIR the target writes its seed corpus (checkpoints of the
 // set-up after the fill, part way, averaging and done) into DIR and exits.
@@ -22,6 +25,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "checkpoint_setup.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
@@ -30,37 +34,82 @@
 namespace {
 
 using sagmill::fuzz::kCheckpointPrefix;
+using sagmill::fuzz::kMeshWallSection;
 
 std::unique_ptr<sagmill::dem::MillRun> g_run;  // not filled: a refused restore leaves it so
+std::unique_ptr<sagmill::dem::MeshDrumWall> g_mesh_wall;
 
 void finding(const char* what) {
   std::fprintf(stderr, "fuzz_checkpoint: %s\n", what);
   std::abort();
 }
 
+// Checkpoints of the run at four stages, each with the mesh wall's state of the same run
+// with the mesh drum at that stage.
 void write_seeds(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   auto run = sagmill::fuzz::checkpoint_run();
+  auto mesh_run = sagmill::fuzz::checkpoint_run("mesh");
   auto save = [&](const char* name) {
     sagmill::io::CheckpointFile f;
     run->save(f, kCheckpointPrefix);
+    f.put(kMeshWallSection, mesh_run->mill().simulation().wall(0).save_state());
     f.write(dir / name);
     std::printf("%s: t = %.3f s, %zu samples, %zu bytes\n", (dir / name).c_str(), run->time_s(),
                 run->series().size(), f.serialize().size());
   };
-  run->fill();
+  auto both = [&](auto&& step) {
+    step(*run);
+    step(*mesh_run);
+  };
+  both([](sagmill::dem::MillRun& r) { r.fill(); });
   save("state-filled.sgck");
-  for (int k = 0; k < 8; ++k)
-    run->advance_sample();
+  both([](sagmill::dem::MillRun& r) {
+    for (int k = 0; k < 4; ++k)
+      r.advance_sample();
+  });
   save("state-turning.sgck");
-  while (!run->averaging())
-    run->advance_sample();
-  for (int k = 0; k < 5; ++k)
-    run->advance_sample();
+  both([](sagmill::dem::MillRun& r) {
+    while (!r.averaging())
+      r.advance_sample();
+    for (int k = 0; k < 3; ++k)
+      r.advance_sample();
+  });
   save("state-averaging.sgck");
-  while (!run->advance_sample()) {
-  }
+  both([](sagmill::dem::MillRun& r) {
+    while (!r.advance_sample()) {
+    }
+  });
   save("state-done.sgck");
+}
+
+// The mesh wall's state: refused, or restored and used as the engine would use it.
+void fuzz_mesh_wall(const std::string& bytes) {
+  sagmill::dem::MeshDrumWall& wall = *g_mesh_wall;
+  try {
+    wall.check_state(bytes);
+  } catch (const sagmill::InputError&) {
+    return;
+  }
+  try {
+    wall.restore_state(bytes);
+  } catch (const sagmill::InputError&) {
+    finding("a mesh-wall state that passed check_state was refused by restore_state");
+  }
+  // The cache serves every sphere it holds, at a point near the shell (inside the reach of
+  // a fuzzed cache, or not: the BVH then answers), and a rebuild from there keeps or
+  // replaces each cache.
+  constexpr std::size_t n = 16;  // the 12 spheres of the charge and 4 the cache never saw
+  std::vector<double> x(n, 0.05), y(n, -0.2), z(n, 0.05), r(n, 0.02);
+  std::vector<std::uint8_t> reach(n, 0);
+  std::vector<sagmill::dem::WallContact> contacts;
+  for (std::size_t i = 0; i < n; ++i) {
+    (void)wall.cached_candidates(i);
+    wall.find_contacts(i, {x[i], y[i], z[i]}, r[i], contacts);
+  }
+  wall.mark_reachable(n, x.data(), y.data(), z.data(), r.data(), 0.02, reach.data());
+  (void)wall.needs_rebuild();
+  wall.rebuild(n, x.data(), y.data(), z.data(), r.data(), 0.02);
 }
 
 }  // namespace
@@ -71,6 +120,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     write_seeds(dir);
     std::exit(0);
   }
+  static const auto at_rest = std::make_shared<sagmill::dem::DrumMotion>();
+  g_mesh_wall = sagmill::fuzz::checkpoint_mesh_wall(at_rest);
   return 0;
 }
 
@@ -87,6 +138,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (sagmill::io::CheckpointFile::parse(again, "again").serialize() != again) {
     finding("the container does not read back what it wrote");
   }
+  if (file.has(kMeshWallSection)) fuzz_mesh_wall(file.get(kMeshWallSection));
   if (!g_run) g_run = sagmill::fuzz::checkpoint_run();
   sagmill::dem::MillRun& run = *g_run;
   try {

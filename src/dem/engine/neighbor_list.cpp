@@ -158,6 +158,9 @@ NeighborList::Grid NeighborList::make_grid(const ParticleData& p, double skin) c
   if (!std::isfinite(lo[0] + lo[1] + lo[2] + hi[0] + hi[1] + hi[2])) {
     throw SimulationError("neighbour list: a particle position is not finite");
   }
+  if (!std::isfinite((hi[0] - lo[0]) + (hi[1] - lo[1]) + (hi[2] - lo[2]))) {
+    throw SimulationError("neighbour list: the particles spread over more than a double holds");
+  }
   double cell = 2.0 * rmax + skin;
   const double period = pz.period();
   if (pz.enabled) {
@@ -175,7 +178,9 @@ NeighborList::Grid NeighborList::make_grid(const ParticleData& p, double skin) c
   for (;;) {
     double total = 1.0;
     for (int a = 0; a < 3; ++a) {
-      dims[a] = static_cast<long>(std::floor((hi[a] - lo[a]) / cell)) + 1;
+      // Cells per axis, capped before the conversion (a particle flung 1e140 m away is
+      // finite, but its cell count is no long): the coarsening below takes it from there.
+      dims[a] = static_cast<long>(std::min(std::floor((hi[a] - lo[a]) / cell), 1e15)) + 1;
       // Periodic z: whole cells over the period, at least 3 (edge period/dims >= 2 r + skin).
       if (a == 2 && pz.enabled) {
         dims[a] = std::max(3L, static_cast<long>(std::floor(period / cell)));

@@ -222,6 +222,21 @@ void Simulation::Impl::restore_state(const io::CheckpointFile& f, const StateBou
                          detail::num(100.0 * settings_.rayleigh_fraction) +
                          " % of the smallest Rayleigh time)");
   }
+  // The restored forces and torques kick the first half step: a finite but huge one is as
+  // bad as a huge speed (fuzz_checkpoint's first finding: a force of 2.7e142 N flung the
+  // particle beyond any grid the neighbour list can index).
+  for (std::size_t i = 0; i < n; ++i) {
+    const double kick = norm(p.force(i)) * 0.5 * dt / p.mass[i];
+    const double spin_kick = norm(p.torque(i)) * 0.5 * dt / p.inertia[i] * p.radius[i];
+    if (!(kick <= bounds.max_speed_m_s && spin_kick <= bounds.max_speed_m_s)) {
+      r.fail("sim.p.fx/fy/fz/tx/ty/tz",
+             "particle " + std::to_string(i) + " (id " + std::to_string(p.id[i]) + ") has force " +
+                 detail::fmt(p.force(i)) + " N and torque " + detail::fmt(p.torque(i)) +
+                 " N m: half a time step would change its speed by " + detail::num(kick) +
+                 " m/s and its surface speed by " + detail::num(spin_kick) + " m/s; the limit is " +
+                 detail::num(bounds.max_speed_m_s) + " m/s");
+    }
+  }
   const double max_skin = std::max({10.0 * dmax, settings_.skin, bounds.largest_side()});
   const double skin = r.f64_in("sim.skin", 0.0, max_skin, " m");
   if (settings_.periodic_z.enabled && n > 0 &&
