@@ -290,6 +290,21 @@ TEST(CheckpointValidation, ANegativeOrNanTimeIsRefused) {
              {"section 'sim.dt'", "stability limit"});
 }
 
+// fuzz_checkpoint's second finding: a state time of 1e300 s (the fill's end, t0, kept) passed;
+// the steady-state test then closed windows for ever, since 1e300 + window_s == 1e300. The
+// samples must be the protocol's, one per interval up to the state's time, and the clock one
+// that a double still advances by a step.
+TEST(CheckpointValidation, AStateTimeFarBeyondItsSamplesOrItsStepsIsRefused) {
+  const double t0 = good().get_f64("mill.t0");
+  const auto t = good().get_array<double>("run.series.time");
+  expect_all(refused(with("sim.time", bytes_of_f64(t0 + t.back() + 1.0))),
+             {"section 'sim.time'", "the state's time", "s after the sample before it",
+              "the protocol samples every 0.01 s"});
+  expect_all(refused(with("sim.time", bytes_of_f64(1e300))), {"section 'sim.time'"});
+  expect_all(refused(with("sim.time", bytes_of_f64(1e300)), true),
+             {"section 'sim.time'", "is 1e+300 s, beyond 2^40 time steps"});
+}
+
 TEST(CheckpointValidation, ADrumMeshCacheWithBadOffsetsOrIdsIsRefused) {
   // The mesh wall's bytes: u8 driven, 3 doubles (time, θ, ω), then its cache offsets as a
   // u64 count and that many u64 entries.

@@ -216,11 +216,23 @@ void Simulation::Impl::restore_state(const io::CheckpointFile& f, const StateBou
       r.fail("sim.dt", "the time step " + detail::num(dt) + " s is not the set-up's time_step " +
                            detail::num(settings_.time_step) + " s");
     }
+    if (dt > limit && !settings_.force_time_step) {  // as initialize() refuses it
+      r.fail("sim.dt", "the time step " + detail::num(dt) + " s exceeds the stability limit " +
+                           detail::num(limit) + " s of these particles (set force_time_step)");
+    }
   } else if (!(std::isfinite(dt) && dt > 0.0 && dt <= limit * (1.0 + 1e-9))) {
     r.fail("sim.dt", "the time step " + detail::num(dt) + " s is not in (0, " + detail::num(limit) +
                          " s], the stability limit of these particles (" +
                          detail::num(100.0 * settings_.rayleigh_fraction) +
                          " % of the smallest Rayleigh time)");
+  }
+  // The clock must still advance by a step: a time beyond 2^40 steps (10^12; a run of 10^6 s
+  // takes 10^10 of 10^-4 s) is one a double no longer resolves to the step (at 1e300 s, time
+  // += dt changes nothing and a resumed run would never end).
+  const double max_time = dt * 0x1p40;
+  if (!(time <= max_time)) {
+    r.fail("sim.time", "is " + detail::num(time) + " s, beyond 2^40 time steps of " +
+                           detail::num(dt) + " s (" + detail::num(max_time) + " s)");
   }
   // The restored forces and torques kick the first half step: a finite but huge one is as
   // bad as a huge speed (fuzz_checkpoint's first finding: a force of 2.7e142 N flung the

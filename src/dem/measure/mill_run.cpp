@@ -362,6 +362,29 @@ void MillRun::restore(const io::CheckpointFile& f, const std::string& prefix) {
   ProbeAccumulator series(bins), window(bins);
   series.restore(f, prefix + ".series", probes_.profile_bins(), latest);
   window.restore(f, prefix + ".window", probes_.profile_bins(), latest);
+  // The samples are this protocol's: one every sample interval (llround(interval / dt)
+  // steps, so within dt of it) from the start of rotation to the state's time. Sparser ones
+  // would make the steady-state test, fed them again below, close windows for ever
+  // (fuzz_checkpoint's second finding: a state time of 1e12 s after samples of 0.2 s).
+  {
+    const double dt = r.f64_positive("sim.dt", " s");
+    const double gap = 2.0 * (protocol_.sample_interval_s + dt);
+    const auto t = series.column("t_s");
+    double before = 0.0;
+    for (std::size_t k = 0; k <= t.size(); ++k) {
+      const double next = k < t.size() ? t[k] : latest;
+      if (next - before > gap) {
+        r.fail(k < t.size() ? prefix + ".series.time" : std::string("sim.time"),
+               (k < t.size() ? "sample " + std::to_string(k) + " at " + detail::num(next) + " s"
+                             : "the state's time " + detail::num(next) + " s of rotation") +
+                   " comes " + detail::num(next - before) + " s after " +
+                   (k == 0 ? std::string("the start of rotation") : "the sample before it") +
+                   "; the protocol samples every " + detail::num(protocol_.sample_interval_s) +
+                   " s (at most " + detail::num(gap) + " s apart)");
+      }
+      before = next;
+    }
+  }
   ImpactSpectra spectra(probes_);
   spectra.restore(f, prefix + ".spectra", mill_->simulation().materials());
   const bool averaging = r.flag(prefix + ".loop.averaging");

@@ -117,7 +117,13 @@ class MillRun {
   /// Checkpoint: the mill and engine ("mill.*", "sim.*") plus the protocol state under
   /// `prefix` (prefix.series, prefix.window, prefix.spectra, prefix.loop.*).
   void save(io::CheckpointFile& f, const std::string& prefix) const;
-  /// Into a MillRun built from the same spec, probes and protocol, not filled.
+  /// Into a MillRun built from the same spec, probes and protocol, not filled. The file is
+  /// untrusted input: besides the mill's and the engine's checks (Mill::restore_state), the
+  /// series and window must be of this protocol (its zone bins, one sample per sample
+  /// interval from the start of rotation up to the state's time, which comes at most two
+  /// intervals after the last: save() at a sample boundary, as sag_dem does), the spectra of
+  /// the set-up's materials and the loop's times within the run's; InputError naming the
+  /// file, section, value and bound, and a refused file leaves the run as it was.
   void restore(const io::CheckpointFile& f, const std::string& prefix);
 
   Mill& mill() { return *mill_; }
