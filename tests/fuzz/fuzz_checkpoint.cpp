@@ -5,7 +5,8 @@
 // seed's section kMeshWallSection) through MeshDrumWall::check_state and restore_state of a
 // mesh wall built once. The input's header gets a valid payload length and checksum first
 // (stamp_checksum): what is fuzzed is a crafted file that passes them, the case the
-// restore's own checks are for.
+// restore's own checks are for. A custom mutator mostly mutates one section's bytes and
+// writes the container again, so that most inputs get past the framing.
 //
 // Bad input must end as a sagmill::InputError that leaves the run as it was (not filled, no
 // particles, no samples). An accepted state must be usable: the round trip of the container
@@ -18,12 +19,15 @@
 // set-up after the fill, part way, averaging and done) into DIR and exits.
 #include <omp.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -38,6 +42,18 @@ using sagmill::fuzz::kMeshWallSection;
 
 std::unique_ptr<sagmill::dem::MillRun> g_run;  // not filled: a refused restore leaves it so
 std::unique_ptr<sagmill::dem::MeshDrumWall> g_mesh_wall;
+// How far the inputs got, printed at exit: a corpus whose inputs never pass the restore
+// would test only the refusals.
+struct Counts {
+  unsigned long inputs = 0, parsed = 0, restored = 0, mesh_restored = 0;
+} g_counts;
+
+void print_counts() {
+  std::fprintf(stderr,
+               "fuzz_checkpoint: %lu inputs, %lu parsed, %lu restored and stepped, %lu mesh-wall "
+               "states restored\n",
+               g_counts.inputs, g_counts.parsed, g_counts.restored, g_counts.mesh_restored);
+}
 
 void finding(const char* what) {
   std::fprintf(stderr, "fuzz_checkpoint: %s\n", what);
@@ -96,6 +112,7 @@ void fuzz_mesh_wall(const std::string& bytes) {
   } catch (const sagmill::InputError&) {
     finding("a mesh-wall state that passed check_state was refused by restore_state");
   }
+  ++g_counts.mesh_restored;
   // The cache serves every sphere it holds, at a point near the shell (inside the reach of
   // a fuzzed cache, or not: the BVH then answers), and a rebuild from there keeps or
   // replaces each cache.
@@ -114,18 +131,59 @@ void fuzz_mesh_wall(const std::string& bytes) {
 
 }  // namespace
 
+extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size, std::size_t max_size);
+
+// Mostly mutates the bytes of one section and writes the container again, so that the
+// mutations reach the state's checks instead of breaking the container's framing (which
+// libFuzzer's own mutations, one time in eight, still do).
+extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size,
+                                               std::size_t max_size, unsigned int seed) {
+  std::minstd_rand rng(seed);
+  if (rng() % 8 != 0) {
+    std::string bytes(reinterpret_cast<const char*>(data), size);
+    sagmill::fuzz::stamp_checksum(bytes);
+    try {
+      const auto file = sagmill::io::CheckpointFile::parse(bytes, "mutate");
+      const auto names = file.names();
+      if (!names.empty()) {
+        const std::string& name = names[rng() % names.size()];
+        std::string section = file.get(name);
+        const std::size_t rest = size - section.size();
+        const std::size_t room = std::max(section.size(), max_size > rest ? max_size - rest : 0);
+        const std::size_t used = section.size();
+        section.resize(std::max<std::size_t>(room, 1));
+        section.resize(LLVMFuzzerMutate(reinterpret_cast<std::uint8_t*>(section.data()), used,
+                                        section.size()));
+        sagmill::io::CheckpointFile out;
+        for (const auto& n : names)
+          out.put(n, n == name ? section : file.get(n));
+        const std::string again = out.serialize();
+        if (again.size() <= max_size) {
+          std::memcpy(data, again.data(), again.size());
+          return again.size();
+        }
+      }
+    } catch (const sagmill::InputError&) {
+      // not a container: mutate it as bytes
+    }
+  }
+  return LLVMFuzzerMutate(data, size, max_size);
+}
+
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   omp_set_num_threads(1);
   if (const char* dir = std::getenv("SAGMILL_FUZZ_WRITE_SEEDS")) {
     write_seeds(dir);
     std::exit(0);
   }
+  std::atexit(print_counts);
   static const auto at_rest = std::make_shared<sagmill::dem::DrumMotion>();
   g_mesh_wall = sagmill::fuzz::checkpoint_mesh_wall(at_rest);
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  ++g_counts.inputs;
   std::string bytes(reinterpret_cast<const char*>(data), size);
   sagmill::fuzz::stamp_checksum(bytes);
   sagmill::io::CheckpointFile file;
@@ -134,6 +192,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const sagmill::InputError&) {
     return 0;
   }
+  ++g_counts.parsed;
   const std::string again = file.serialize();
   if (sagmill::io::CheckpointFile::parse(again, "again").serialize() != again) {
     finding("the container does not read back what it wrote");
@@ -150,6 +209,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     return 0;
   }
+  ++g_counts.restored;
   try {
     run.advance_sample();
     (void)run.result(true);
