@@ -31,6 +31,15 @@ T take(std::string_view bytes, std::size_t& pos, const std::string& source) {
   return value;
 }
 
+// A section name of the file for a message: untrusted bytes of any length, so cut and with
+// anything but printable ASCII shown as '?'.
+std::string shown(std::string_view name) {
+  std::string out;
+  for (const char c : name.substr(0, 80))
+    out += c >= ' ' && c <= '~' ? c : '?';
+  return name.size() > 80 ? out + "..." : out;
+}
+
 }  // namespace
 
 void CheckpointFile::put(const std::string& name, std::string bytes) {
@@ -145,7 +154,7 @@ CheckpointFile CheckpointFile::parse(std::string_view bytes, const std::string& 
     p += name_len;
     const auto data_len = take<std::uint64_t>(payload, p, source);
     if (data_len > payload.size() - p) {
-      throw InputError(source + ": checkpoint is malformed (section '" + name +
+      throw InputError(source + ": checkpoint is malformed (section '" + shown(name) +
                        "': " + std::to_string(data_len) + " bytes, " +
                        std::to_string(payload.size() - p) + " remain)");
     }
@@ -154,7 +163,7 @@ CheckpointFile CheckpointFile::parse(std::string_view bytes, const std::string& 
     // A second section of one name would be ignored: which one a reader sees must not
     // depend on that.
     if (!file.sections_.emplace(name, std::move(data)).second) {
-      throw InputError(source + ": checkpoint section '" + name + "' appears twice");
+      throw InputError(source + ": checkpoint section '" + shown(name) + "' appears twice");
     }
   }
   if (p != payload.size()) throw InputError(source + ": checkpoint has trailing bytes");

@@ -171,6 +171,8 @@ void Simulation::Impl::restore_state(const io::CheckpointFile& f, const StateBou
     have.erase(skin_at, next - skin_at);
   }
   if (have != want) {
+    // (The file's text is shown cut: it is untrusted and may be of any length.)
+    if (have.size() > 400) have = have.substr(0, 400) + " ...";
     throw InputError(f.source() + ": checkpoint: saved for a different engine set-up (" + have +
                      ") than this one (" + want + ")");
   }
