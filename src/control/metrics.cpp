@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <type_traits>
+
+#include "sagmill/io/error.hpp"
 
 namespace sagmill::control {
 
@@ -86,6 +90,22 @@ void MetricsAccumulator::add(double t, double speed, double target, double iq) {
   prev_e_ = e;
   prev_iq_ = iq;
   ++n_;
+}
+
+// A checkpoint's copy of the accumulator: plain numbers, so its bytes are its state.
+static_assert(std::is_trivially_copyable<MetricsAccumulator>::value,
+              "MetricsAccumulator's state is written as its bytes");
+
+std::string MetricsAccumulator::state_bytes() const {
+  return std::string(reinterpret_cast<const char*>(this), sizeof(*this));
+}
+
+void MetricsAccumulator::set_state_bytes(const std::string& bytes) {
+  if (bytes.size() != sizeof(*this)) {
+    throw InputError("checkpoint: the metrics state has " + std::to_string(bytes.size()) +
+                     " bytes, this build's has " + std::to_string(sizeof(*this)));
+  }
+  std::memcpy(static_cast<void*>(this), bytes.data(), sizeof(*this));
 }
 
 Metrics MetricsAccumulator::result() const {

@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "current_controller.hpp"
 #include "sagmill/control/metrics.hpp"
 #include "sagmill/io/error.hpp"
 
@@ -86,36 +87,6 @@ void SimulationSetup::validate() const {
 
 namespace {
 
-// Discrete dq current PI with decoupling and a circular voltage limit.
-class CurrentController {
- public:
-  CurrentController(const MotorParams& m, double bandwidth, double ts)
-      : m_(m), kp_(m.inductance_h * bandwidth), ki_(m.resistance_ohm * bandwidth), ts_(ts) {}
-  void update(double iq_ref, double id, double iq, double omega_m, double* vd, double* vq) {
-    const double we = m_.pole_pairs * omega_m;
-    const double ed = -id, eq = iq_ref - iq;
-    const double ud = kp_ * ed + int_d_ - we * m_.inductance_h * iq;
-    const double uq = kp_ * eq + int_q_ + we * (m_.inductance_h * id + m_.flux_wb);
-    const double mag = std::hypot(ud, uq);
-    if (mag > m_.voltage_limit_v) {
-      const double f = m_.voltage_limit_v / mag;  // limited: integrators frozen (anti-windup)
-      *vd = ud * f;
-      *vq = uq * f;
-    } else {
-      int_d_ += ki_ * ts_ * ed;
-      int_q_ += ki_ * ts_ * eq;
-      *vd = ud;
-      *vq = uq;
-    }
-  }
-  void preset(double vq_integral) { int_q_ = vq_integral; }
-
- private:
-  MotorParams m_;
-  double kp_, ki_, ts_;
-  double int_d_ = 0.0, int_q_ = 0.0;
-};
-
 void reserve(TimeSeries& s, std::size_t n) {
   for (auto* v : {&s.t, &s.speed, &s.target, &s.omega_m, &s.iq_ref, &s.id, &s.iq, &s.torque_e,
                   &s.torque_load, &s.surface, &s.vd, &s.vq})
@@ -148,7 +119,7 @@ SimulationResult simulate(const SimulationSetup& setup, const SimulationOptions&
   PlantIntegrator plant(m, mode, &setup.load, setup.solver, 0.0, y0);
   SpeedController speed_ctl(setup.controller_params());
   speed_ctl.reset(setup.initial_speed, iq0);
-  CurrentController current_ctl(m, setup.current_loop.bandwidth_rad_s, ts);
+  detail::CurrentController current_ctl(m, setup.current_loop.bandwidth_rad_s, ts);
   current_ctl.preset(m.resistance_ohm * iq0);
 
   SimulationResult result;
@@ -201,7 +172,13 @@ SimulationResult simulate(const SimulationSetup& setup, const SimulationOptions&
     if (options.progress) options.progress(t, setup.duration_s);
     if (k == n_samples) break;
     plant.set_input(input);
-    plant.advance(static_cast<double>(k + 1) * ts);
+    const double t1 = static_cast<double>(k + 1) * ts;
+    const double load0 = setup.load.torque(t, wm);
+    plant.advance(t1);
+    const double wm1 = plant.state()[iw];
+    // Energies: T_e held over the sample, the load by the trapezoid.
+    result.motor_energy_j += electromagnetic_torque(m, iq) * 0.5 * (wm + wm1) * ts;
+    result.load_energy_j += 0.5 * (load0 * wm + setup.load.torque(t1, wm1) * wm1) * ts;
   }
   result.stats = plant.stats();
   result.samples = n_samples;

@@ -1,6 +1,8 @@
 #pragma once
 // Step-response metrics of a speed run, computed on the sampled series (trapezoid
 // rule for integrals). Undefined values are NaN (JSON null).
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "sagmill/control/simulation.hpp"
@@ -37,6 +39,9 @@ class MetricsAccumulator {
   MetricsAccumulator(const MetricsOptions& options, double end_time_s);
   void add(double t, double speed, double target, double iq);
   Metrics result() const;
+  /// Its complete state as bytes, and back (checkpoints; the same build reads them).
+  std::string state_bytes() const;
+  void set_state_bytes(const std::string& bytes);
 
  private:
   MetricsOptions o_;

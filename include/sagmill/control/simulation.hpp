@@ -70,6 +70,11 @@ struct SimulationResult {
   SolverStats stats;
   double wall_time_s = 0.0;
   std::size_t samples = 0;
+  /// Over the run (J): the motor's shaft work Σ T_e,k (ω_k + ω_k+1)/2 T_s (T_e held over
+  /// each sample; exact with the ideal current loop and no friction) and the work the load
+  /// took, ∫ T_L ω_m dt (trapezoid over the samples).
+  double motor_energy_j = 0.0;
+  double load_energy_j = 0.0;
 };
 
 SimulationResult simulate(const SimulationSetup& setup, const SimulationOptions& options = {});

@@ -74,6 +74,21 @@ class SpeedController {
   const ControllerTrace& trace() const { return trace_; }
   const ControllerParams& params() const { return p_; }
 
+  /// The controller's memory between two samples (checkpoints of a co-simulation).
+  struct State {
+    double prev_speed = 0.0;
+    double integral = 0.0;
+    bool first = true;
+    ControllerTrace trace;
+  };
+  State state() const { return {prev_speed_, integral_, first_, trace_}; }
+  void set_state(const State& s) {
+    prev_speed_ = s.prev_speed;
+    integral_ = s.integral;
+    first_ = s.first;
+    trace_ = s.trace;
+  }
+
  private:
   ControllerParams p_;
   ControllerTrace trace_;
