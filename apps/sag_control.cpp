@@ -23,11 +23,14 @@
 #include <nlohmann/json.hpp>
 
 #include "app_common.hpp"
+#include "sagmill/control/cosimulation.hpp"
+#include "sagmill/control/dem_charge.hpp"
 #include "sagmill/control/metrics.hpp"
 #include "sagmill/control/scenario.hpp"
 #include "sagmill/control/simulation.hpp"
 #include "sagmill/control/tuning.hpp"
 #include "sagmill/io/atomic_file.hpp"
+#include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/csv.hpp"
 #include "sagmill/io/error.hpp"
 #include "sagmill/io/output_folder.hpp"
@@ -312,11 +315,364 @@ class Progress {
 };
 
 std::vector<std::string> scenario_outputs(const std::string& name) {
-  // The app's own files and the plots scripts/plot_control.py draws from them.
-  std::vector<std::string> files{name + "_metrics.json", name + "_speed.png", name + "_steady.png"};
-  for (const auto& c : ctl::controller_names())
+  // The app's own files and the plots scripts/plot_control.py and plot_cosim.py draw from
+  // them; a live scenario's table twin and checkpoint.
+  std::vector<std::string> files{name + "_metrics.json", name + "_speed.png", name + "_steady.png",
+                                 name + "_cosim.png"};
+  for (const auto& c : ctl::controller_names()) {
     files.push_back(name + "_" + c + ".csv");
+    files.push_back(name + "_" + c + "_table.csv");
+    files.push_back(name + "_" + c + ".sgck");
+  }
   return files;
+}
+
+// --- the live DEM load: co-simulation, its checkpoints and resume --------------------------
+
+constexpr const char* kCheckpointKind = "sag_control cosim";
+
+// What a run was started with, beside the scenario: stored in its checkpoints so that a
+// resume reads the scenario the same way (and refuses it when it changed).
+struct LiveArgs {
+  std::string scenario;  // absolute
+  ctl::ScenarioOverrides overrides;
+  std::size_t trace_rows = 100000;
+};
+
+void put_optional(sagmill::io::CheckpointFile& f, const std::string& name,
+                  const std::optional<double>& v) {
+  if (v) f.put_f64(name, *v);
+}
+void put_optional(sagmill::io::CheckpointFile& f, const std::string& name,
+                  const std::optional<std::string>& v) {
+  if (v) f.put_string(name, *v);
+}
+
+LiveArgs read_live_args(const sagmill::io::CheckpointFile& f, const std::string& source) {
+  if (!f.has("app.kind") || f.get("app.kind") != kCheckpointKind) {
+    throw sagmill::InputError(source +
+                              ": not a sag_control co-simulation checkpoint (no "
+                              "'app.kind' = '" +
+                              std::string(kCheckpointKind) + "')");
+  }
+  LiveArgs a;
+  a.scenario = f.get("app.scenario");
+  a.trace_rows = f.get_u64("app.trace_rows");
+  auto& o = a.overrides;
+  if (f.has("app.override.controller")) o.controller = f.get("app.override.controller");
+  if (f.has("app.override.duration_s")) o.duration_s = f.get_f64("app.override.duration_s");
+  if (f.has("app.override.sample_period_s"))
+    o.sample_period_s = f.get_f64("app.override.sample_period_s");
+  if (f.has("app.override.model")) o.model_path = f.get("app.override.model");
+  if (f.has("app.override.band")) o.band_fraction = f.get_f64("app.override.band");
+  return a;
+}
+
+std::string cosim_csv(const ctl::CoSimulationResult& r, const std::string& hash,
+                      const std::string& what) {
+  const auto& s = r.drive.series;
+  sagmill::io::CsvWriter w({"t_s", "speed_rad_s", "target_rad_s", "omega_m_rad_s", "iq_ref_a",
+                            "id_a", "iq_a", "torque_e_n_m", "torque_load_n_m", "surface", "vd_v",
+                            "vq_v", "omega_mill_rad_s", "torque_charge_mill_n_m"});
+  w.comment(sagmill::io::provenance_comment(kTool, hash).substr(2));
+  w.comment(what);
+  w.comment(
+      "torque_load_n_m: the torque the plant integrated over [t, t + T_s) at the motor shaft; "
+      "torque_charge_mill_n_m: the live charge's mean torque over [t - T_s, t) at the mill, "
+      "full drum (before the load step's scale)");
+  if (r.drive.trace_stride > 1) {
+    w.comment("every " + std::to_string(r.drive.trace_stride) + "th of the " +
+              std::to_string(r.drive.samples + 1) + " samples, and the last (--trace-rows)");
+  }
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    w.row(std::vector<double>{s.t[i], s.speed[i], s.target[i], s.omega_m[i], s.iq_ref[i], s.id[i],
+                              s.iq[i], s.torque_e[i], s.torque_load[i], s.surface[i], s.vd[i],
+                              s.vq[i], r.omega_mill_rad_s[i], r.charge_torque_mill_n_m[i]});
+  }
+  return w.str();
+}
+
+// Mean shaft power T_e ω_m over the trace's rows from t_from on (W).
+double mean_power_w(const ctl::TimeSeries& s, double t_from) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.t[i] + 1e-12 < t_from) continue;
+    sum += s.torque_e[i] * s.omega_m[i];
+    ++n;
+  }
+  return n ? sum / static_cast<double>(n) : std::nan("");
+}
+
+nlohmann::json null_or(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+void print_metrics_row(const std::string& label, const ctl::Metrics& m, const ctl::SolverStats& s,
+                       double wall) {
+  std::printf(
+      "%-15s %8s %8s %8s %10s %10s %9s %8s %8s %8s %8s %8s | %7ld %7ld %5ld %5ld %7ld %8.3f\n",
+      label.c_str(), fmt(m.rise_time_s).c_str(), fmt(m.settling_time_s).c_str(),
+      fmt(m.overshoot_pct, "%.3f").c_str(), fmt(m.steady_state_error, "%.2e").c_str(),
+      fmt(m.chattering_pp, "%.2e").c_str(), fmt(m.iq_ripple_pp, "%.2e").c_str(), fmt(m.iae).c_str(),
+      fmt(m.ise).c_str(), fmt(m.itae).c_str(), fmt(m.control_effort).c_str(),
+      fmt(m.recovery_time_s).c_str(), s.steps, s.rhs_evals, s.jac_evals, s.error_test_fails,
+      s.nonlinear_iters, wall);
+}
+
+void print_metrics_header() {
+  std::printf("%-15s %8s %8s %8s %10s %10s %9s %8s %8s %8s %8s %8s | %7s %7s %5s %5s %7s %8s\n",
+              "controller", "rise[s]", "settle", "over[%]", "sse[r/s]", "chat_pp", "iq_pp[A]",
+              "IAE", "ISE", "ITAE", "effort", "recov[s]", "steps", "rhs", "jac", "etf", "nni",
+              "wall[s]");
+}
+
+// One controller of a live scenario: the co-simulation (from its start, or from `resume`),
+// then the same scenario on the table. Writes the checkpoint on a signal and every
+// checkpoint_interval_s when there is an output folder.
+int run_live(const ctl::Scenario& sc, const LiveArgs& args, bool json,
+             const std::optional<std::string>& out_arg, bool force, bool quiet,
+             const sagmill::io::CheckpointFile* resume) {
+  const auto kind = sc.controllers.front();
+  const std::string cname = ctl::to_string(kind);
+  std::optional<sagmill::io::OutputFolder> folder;
+  if (out_arg) {
+    sagmill::io::OutputPolicy policy{"--out", scenario_outputs(sc.name), force, "--force", ""};
+    policy.own_run = resume != nullptr;  // a resume writes where its run began
+    folder.emplace(*out_arg, policy);
+    folder->prepare();
+  }
+  const std::string out_dir = out_arg.value_or("");
+  const fs::path ckpt_path =
+      out_dir.empty() ? fs::path() : fs::path(out_dir) / (sc.name + "_" + cname + ".sgck");
+  const bool terminal = !quiet && isatty(fileno(stderr));
+
+  // The charge: the sweep's own mill of the case, filled and warmed up (or restored).
+  const auto spec = ctl::live_charge_spec(sc);
+  std::unique_ptr<ctl::DemCharge> charge;
+  if (resume) {
+    charge = ctl::DemCharge::for_restore(spec);
+    charge->restore_state(*resume);
+  } else {
+    if (terminal) std::fprintf(stderr, "sag_control: filling and warming up the DEM charge\n");
+    const auto& s = sc.setup;
+    charge = std::make_unique<ctl::DemCharge>(
+        spec, sc.gear.mill_speed(s.initial_speed / s.motor.frame_factor()), sc.live->charge);
+  }
+  const auto cs = ctl::cosim_setup_for(sc, kind);
+
+  ctl::CoSimulationOptions o;
+  o.base.metrics = &sc.metrics;
+  o.base.max_trace_rows = out_dir.empty() ? 2 : args.trace_rows;
+  auto shown = std::make_shared<bool>(false);
+  auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  o.base.progress = [&, shown](double t, double duration) {
+    if (!terminal) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last < std::chrono::milliseconds(500)) return;
+    last = now;
+    *shown = true;
+    std::fprintf(stderr, "\rsag_control: co-simulation t = %.3f of %.3f s (%3.0f %%)   ", t,
+                 duration, 100.0 * t / duration);
+    std::fflush(stderr);
+  };
+  o.stop = [] { return sagmill::app::interrupt_signal() != 0; };
+  if (!out_dir.empty()) {
+    o.checkpoint_interval_s = sc.live->checkpoint_interval_s;
+    o.write_checkpoint = [&](sagmill::io::CheckpointFile& f) {
+      f.put_string("app.kind", kCheckpointKind);
+      f.put_string("app.scenario", args.scenario);
+      f.put_string("app.config_hash", sc.config_hash);
+      f.put_string("app.sweep_hash", sc.live->sweep_hash);
+      f.put_u64("app.trace_rows", args.trace_rows);
+      const auto& ov = args.overrides;
+      put_optional(f, "app.override.controller", ov.controller);
+      put_optional(f, "app.override.duration_s", ov.duration_s);
+      put_optional(f, "app.override.sample_period_s", ov.sample_period_s);
+      put_optional(f, "app.override.model", ov.model_path);
+      put_optional(f, "app.override.band", ov.band_fraction);
+      const sagmill::app::DeferInterrupts whole;
+      f.write(ckpt_path);
+    };
+  }
+  const auto co = ctl::cosimulate(cs, *charge, o, resume);
+  if (*shown) std::fprintf(stderr, "\n");
+  if (co.stopped) {
+    if (out_dir.empty()) {
+      throw sagmill::app::Interrupted("interrupted by signal " +
+                                      std::to_string(sagmill::app::interrupt_signal()) +
+                                      " during the co-simulation; nothing was written (with "
+                                      "--out a checkpoint is written to resume from)");
+    }
+    std::fprintf(stderr,
+                 "sag_control: interrupted by signal %d at t = %.4f s; checkpoint %s written; "
+                 "continue with: sag_control resume %s\n",
+                 sagmill::app::interrupt_signal(), co.drive.series.t.back(),
+                 ckpt_path.string().c_str(), ckpt_path.string().c_str());
+    return sagmill::app::kInterrupted;
+  }
+
+  // The same scenario on the table (J with the rigid charge, as the table's scenarios).
+  std::optional<ctl::SimulationResult> table;
+  if (sc.live->table) {
+    ctl::SimulationOptions to;
+    to.metrics = &sc.metrics;
+    to.max_trace_rows = out_dir.empty() ? 2 : args.trace_rows;
+    table = ctl::simulate(ctl::setup_for(sc, kind), to);
+  }
+
+  // Where the co-simulation's wall time went (the app's own clocks).
+  const double loop = co.drive.wall_time_s;
+  const double other = loop - co.charge_wall_s - co.cvode_wall_s;
+  const double setup_wall = resume ? 0.0 : charge->setup_wall_s();
+  const auto& lm = *co.drive.metrics;
+  const double w_from = cs.drive.duration_s - sc.metrics.steady_window_s;
+  const double p_live = mean_power_w(co.drive.series, w_from);
+  nlohmann::json cosim = {
+      {"charge", charge->describe()},
+      {"particles", charge->mill().simulation().particle_count()},
+      {"dem_step_s", charge->step_s()},
+      {"full_drum_factor", charge->full_drum_factor()},
+      {"warmup_s", sc.live->charge.warmup_s},
+      {"warmup_average_s", sc.live->charge.warmup_average_s},
+      {"initial_charge_torque_mill_n_m", charge->initial_torque_n_m() * charge->full_drum_factor()},
+      {"drum_speed", sc.live->drum_speed == ctl::DrumSpeedCoupling::kLinear ? "linear" : "held"},
+      {"coupling_interval_s", cs.drive.controller.sample_period_s},
+      {"intervals", co.intervals},
+      {"dem_steps", co.charge_steps},
+      {"dem_steps_per_interval",
+       co.intervals ? static_cast<double>(co.charge_steps) / static_cast<double>(co.intervals)
+                    : 0.0},
+      {"plant_inertia_kg_m2", cs.drive.motor.inertia_kg_m2},
+      {"charge_inertia_removed_kg_m2", sc.live->charge_inertia_motor_kg_m2},
+      {"resumed", co.resumed},
+      {"wall",
+       {{"fill_and_warmup_s", setup_wall},
+        {"loop_s", loop},
+        {"dem_s", co.charge_wall_s},
+        {"cvode_s", co.cvode_wall_s},
+        {"other_s", other},
+        {"dem_fraction_of_loop", loop > 0 ? co.charge_wall_s / loop : 0.0},
+        {"cvode_fraction_of_loop", loop > 0 ? co.cvode_wall_s / loop : 0.0}}},
+      {"energy_j",
+       {{"motor", co.drive.motor_energy_j},
+        {"load_at_motor", co.drive.load_energy_j},
+        {"charge_in_dem", co.charge_energy_j}}},
+      {"mean_power_last_window_w", null_or(p_live)}};
+
+  nlohmann::json doc = {{"generator", sagmill::io::provenance_json(kTool, sc.config_hash)},
+                        {"scenario", scenario_json(sc)},
+                        {"cosim", cosim},
+                        {"runs", nlohmann::json::array()}};
+  auto run_json = [&](const ctl::SimulationResult& r, const char* load) {
+    nlohmann::json j = {{"controller", cname},
+                        {"load", load},
+                        {"target_speed_rad_s", sc.target.target_speed_rad_s},
+                        {"paper_target_speed_rad_s", optional_json(sc.target.paper_target_rad_s)},
+                        {"cvode", stats_json(r.stats)},
+                        {"samples", r.samples},
+                        {"wall_time_s", r.wall_time_s},
+                        {"motor_energy_j", r.motor_energy_j},
+                        {"load_energy_j", r.load_energy_j},
+                        {"mean_power_last_window_w", null_or(mean_power_w(r.series, w_from))}};
+    j.update(ctl::metrics_json(*r.metrics));
+    return j;
+  };
+  doc["runs"].push_back(run_json(co.drive, "live"));
+  std::vector<std::pair<fs::path, std::string>> files;
+  const std::string what = "scenario " + sc.name + ", controller " + cname;
+  if (!out_dir.empty()) {
+    const fs::path csv = fs::path(out_dir) / (sc.name + "_" + cname + ".csv");
+    doc["runs"][0]["csv"] = csv.string();
+    files.emplace_back(csv, cosim_csv(co, sc.config_hash,
+                                      what + ", live DEM charge (co-simulation); speed and "
+                                             "target in the controlled frame"));
+  }
+  if (table) {
+    doc["runs"].push_back(run_json(*table, "table"));
+    const auto& tm = *table->metrics;
+    const double p_table = mean_power_w(table->series, w_from);
+    doc["comparison"] = {
+        {"settling_time_live_minus_table_s", null_or(lm.settling_time_s - tm.settling_time_s)},
+        {"recovery_time_live_minus_table_s", null_or(lm.recovery_time_s - tm.recovery_time_s)},
+        {"dip_live_minus_table_rad_s", null_or(lm.disturbance_dip - tm.disturbance_dip)},
+        {"motor_energy_live_minus_table_j", co.drive.motor_energy_j - table->motor_energy_j},
+        {"motor_energy_relative",
+         (co.drive.motor_energy_j - table->motor_energy_j) / std::abs(table->motor_energy_j)},
+        {"mean_power_last_window_live_minus_table_w", null_or(p_live - p_table)},
+        {"wall_time_live_over_table", co.drive.wall_time_s / table->wall_time_s}};
+    if (!out_dir.empty()) {
+      const fs::path csv = fs::path(out_dir) / (sc.name + "_" + cname + "_table.csv");
+      doc["runs"][1]["csv"] = csv.string();
+      files.emplace_back(csv, series_csv(table->series, sc.config_hash,
+                                         what + ", the same scenario on the DEM table (CVODE "
+                                                "alone); speed and target in the controlled "
+                                                "frame",
+                                         table->trace_stride, table->samples));
+    }
+  }
+  if (!json) {
+    print_target(sc);
+    std::printf("live load: %s\n", charge->describe().c_str());
+    std::printf(
+        "coupling: interval T_s = %.4g s, %.3g DEM steps per interval, drum speed %s over "
+        "it, the charge's mean torque held over the next; plant J = %.6g kg m^2 (the rigid "
+        "charge's %.4g taken out: its inertia is in the live torque)\n",
+        cs.drive.controller.sample_period_s, cosim["dem_steps_per_interval"].get<double>(),
+        sc.live->drum_speed == ctl::DrumSpeedCoupling::kLinear ? "linear" : "held",
+        cs.drive.motor.inertia_kg_m2, sc.live->charge_inertia_motor_kg_m2);
+    print_metrics_header();
+    print_metrics_row(cname + " live", lm, co.drive.stats, co.drive.wall_time_s);
+    if (table)
+      print_metrics_row(cname + " table", *table->metrics, table->stats, table->wall_time_s);
+    std::printf(
+        "co-simulation wall time: fill and warm-up %.3f s; loop %.3f s = DEM %.3f s (%.1f %%) "
+        "+ CVODE %.3f s (%.1f %%) + coupling and controller %.3f s (%.1f %%)%s\n",
+        setup_wall, loop, co.charge_wall_s, 100.0 * co.charge_wall_s / loop, co.cvode_wall_s,
+        100.0 * co.cvode_wall_s / loop, other, 100.0 * other / loop,
+        co.resumed ? " (since the resume)" : "");
+    std::printf(
+        "energy: motor %.6g J (live) against %s; mean shaft power over the last %.3g s %.6g W "
+        "(live) against %s\n",
+        co.drive.motor_energy_j,
+        table ? (fmt(table->motor_energy_j, "%.6g") + " J (table)").c_str() : "-",
+        sc.metrics.steady_window_s, p_live,
+        table ? (fmt(mean_power_w(table->series, w_from), "%.6g") + " W (table)").c_str() : "-");
+  }
+  if (!out_dir.empty()) {
+    const fs::path metrics = fs::path(out_dir) / (sc.name + "_metrics.json");
+    files.emplace_back(metrics, doc.dump(2) + "\n");
+    const sagmill::app::DeferInterrupts whole;
+    for (const auto& [p, text] : files)
+      sagmill::io::write_file_atomically(p, text);
+    if (!json) std::printf("wrote %zu files to %s\n", files.size(), out_dir.c_str());
+  }
+  if (json) std::cout << doc.dump(2) << '\n';
+  return 0;
+}
+
+int cmd_resume(const std::string& checkpoint, bool json, const std::optional<std::string>& out,
+               bool quiet) {
+  const auto f = sagmill::io::CheckpointFile::read(checkpoint);
+  const LiveArgs args = read_live_args(f, checkpoint);
+  const auto sc = ctl::load_scenario(args.scenario, args.overrides);
+  if (sc.config_hash != f.get("app.config_hash")) {
+    throw sagmill::InputError(checkpoint + ": the scenario " + args.scenario +
+                              " changed since the run began (config hash " +
+                              f.get("app.config_hash") + ", now " + sc.config_hash +
+                              "): run it again from the start");
+  }
+  if (!sc.live || sc.live->sweep_hash != f.get("app.sweep_hash")) {
+    throw sagmill::InputError(checkpoint +
+                              ": the live load's sweep config changed since the "
+                              "run began: run it again from the start");
+  }
+  sagmill::app::catch_interrupts();
+  const std::string dir = out.value_or(fs::path(checkpoint).parent_path().empty()
+                                           ? std::string(".")
+                                           : fs::path(checkpoint).parent_path().string());
+  return run_live(sc, args, json, dir, false, quiet, &f);
 }
 
 int cmd_run(const std::string& path, const ctl::ScenarioOverrides& ov, bool json,
@@ -327,6 +683,10 @@ int cmd_run(const std::string& path, const ctl::ScenarioOverrides& ov, bool json
   }
   const auto sc = ctl::load_scenario(path, ov);  // every key and run checked
   sagmill::app::catch_interrupts();  // stops between samples, before anything is written
+  if (sc.live) {
+    LiveArgs args{fs::absolute(path).lexically_normal().string(), ov, trace_rows};
+    return run_live(sc, args, json, out_arg, force, quiet, nullptr);
+  }
   // The output folder before any simulation: refused, or made and proven writable.
   std::optional<sagmill::io::OutputFolder> folder;
   if (out_arg) {
@@ -644,7 +1004,8 @@ int run(int argc, char** argv) {
     sub->add_option("--model", model, "response-surface model file for the target speed");
     sub->add_flag("--quiet", quiet, "no progress line on a terminal");
     sub->add_option("--threads", threads,
-                    "OpenMP threads of the DEM fill a [mill] charge needs (default 1)")
+                    "OpenMP threads of the DEM (a [mill] charge's fill, a live load's "
+                    "co-simulation; default 1: the same bits on any number)")
         ->check(CLI::Range(1, 1024));
   };
   auto* run_cmd = app.add_subcommand("run", "simulate every controller of a scenario");
@@ -683,6 +1044,17 @@ int run(int argc, char** argv) {
   tune_cmd->add_option("--ki-range", kib, "PI: bounds of ki: LO HI (default as kp)")->expected(2);
   tune_cmd->add_option("--pi-span", topt.pi_span, "PI: default bounds start / SPAN .. start x SPAN")
       ->capture_default_str();
+  std::string checkpoint;
+  auto* resume_cmd = app.add_subcommand(
+      "resume", "continue a co-simulation ([load.live]) from its checkpoint, bit for bit");
+  resume_cmd->add_option("checkpoint", checkpoint, "the run's <scenario>_<controller>.sgck")
+      ->required();
+  resume_cmd->add_flag("--json", json, "print one JSON object instead of a table");
+  resume_cmd->add_option("--out", out_dir,
+                         "write the outputs here (default: the checkpoint's folder)");
+  resume_cmd->add_flag("--quiet", quiet, "no progress line on a terminal");
+  resume_cmd->add_option("--threads", threads, "OpenMP threads of the DEM (default 1)")
+      ->check(CLI::Range(1, 1024));
   auto* inertia_cmd =
       app.add_subcommand("inertia", "the mill's moment of inertia, part by part ([mill])");
   add_common(inertia_cmd);
@@ -695,7 +1067,8 @@ int run(int argc, char** argv) {
     return 0;
   }
   ctl::ScenarioOverrides ov{controller, duration, period, model, band};
-  omp_set_num_threads(threads);  // the DEM fill of a [mill] charge: 1 thread unless asked
+  omp_set_num_threads(threads);  // the DEM (fill, live charge): 1 thread unless asked
+  if (*resume_cmd) return cmd_resume(checkpoint, json, out_dir, quiet);
   if (*run_cmd) return cmd_run(scenario, ov, json, out_dir, force, trace_rows, quiet);
   if (*inertia_cmd) return cmd_inertia(scenario, ov, json);
   if (*size_cmd) return cmd_size(scenario, ov, json);

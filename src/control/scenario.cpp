@@ -129,7 +129,28 @@ struct LoadRead {
   LoadTorque load = LoadTorque::constant(0.0);
   std::optional<DemTorqueCurve> dem;
   fs::path sweep;
+  std::string sweep_hash;
+  std::optional<LiveLoad> live;
 };
+
+LiveLoad read_live(const io::ConfigSection& s) {
+  LiveLoad l;
+  l.charge.warmup_s = s.get_double("warmup_s", 0.0, Range{0.0, 3600.0});
+  l.charge.warmup_average_s = s.get_double("warmup_average_s", 0.0, Range{0.0, 3600.0});
+  if (l.charge.warmup_average_s > l.charge.warmup_s) {
+    throw InputError(s.where("warmup_average_s") + " = " +
+                     std::to_string(l.charge.warmup_average_s) +
+                     " s: the initial torque is averaged over the end of the warm-up, so it may "
+                     "not exceed warmup_s = " +
+                     std::to_string(l.charge.warmup_s) + " s");
+  }
+  l.drum_speed = s.get_string("drum_speed", "linear", {"linear", "held"}) == "held"
+                     ? DrumSpeedCoupling::kHeld
+                     : DrumSpeedCoupling::kLinear;
+  l.table = s.get_bool("table", true);
+  l.checkpoint_interval_s = s.get_double("checkpoint_interval_s", 0.0, Range::non_negative());
+  return l;
+}
 
 LoadRead read_load(const io::ConfigSection& s, const fs::path& scenario, const Gear& gear,
                    double size_mm, double number) {
@@ -162,6 +183,7 @@ LoadRead read_load(const io::ConfigSection& s, const fs::path& scenario, const G
       // The table must come from this sweep config: same hash as its provenance line.
       out.sweep = resolve(s.get_string("sweep", ""), scenario);
       const auto cfg = sweep::read_sweep_config(out.sweep);
+      out.sweep_hash = cfg.config_hash;
       if (cfg.config_hash != out.dem->provenance.config_hash) {
         throw InputError(s.where("sweep") + ": " + file.string() +
                          " was written by a sweep of "
@@ -173,6 +195,18 @@ LoadRead read_load(const io::ConfigSection& s, const fs::path& scenario, const G
       }
     }
     out.load = LoadTorque::mill_curve(out.dem->curve, gear, k_sigma, step_scale, step_time);
+    if (s.has("live")) {
+      // The live charge is the sweep's own mill of the case: the table must name its sweep
+      // (and so carry its hash), so that both loads come from the same charge.
+      if (!s.has("sweep")) {
+        throw InputError(s.where("sweep") +
+                         ": a live DEM load ([load.live]) co-simulates the sweep's own mill of "
+                         "the case; name the sweep config the table came from");
+      }
+      out.live = read_live(s.section("live"));
+      out.live->sweep = out.sweep;
+      out.live->sweep_hash = out.sweep_hash;
+    }
     return out;
   }
   const double torque = s.get_double("torque_n_m", 0.0);
@@ -343,6 +377,7 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
   setup.load = loaded.load;
   sc.dem_load = loaded.dem;
   sc.load_sweep_path = loaded.sweep;
+  sc.live = loaded.live;
 
   // The mill's inertia: the drum of a sweep's base config, the construction, the charge.
   MillConstruction construction;
@@ -473,6 +508,10 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
       throw InputError(path.string() + ": " + e.what());
     }
     setup.motor.inertia_kg_m2 = sc.inertia->motor_kg_m2;
+    if (sc.live) {
+      for (const auto& part : sc.inertia->parts)
+        if (part.name == "charge") sc.live->charge_inertia_motor_kg_m2 = part.motor_kg_m2;
+    }
   }
   const auto designed = design_pi(setup.motor.model_gain(), wn);
   setup.controller.pi.kp = pi_has_kp ? pi_kp : designed.kp;
@@ -482,6 +521,18 @@ Scenario load_scenario(const fs::path& path, const ScenarioOverrides& overrides)
   if (sc.metrics.disturbance_time_s >= setup.duration_s) sc.metrics.disturbance_time_s = -1.0;
   sc.config_hash = io::content_hash(cfg.text() + effective_overrides(overrides));
 
+  if (sc.live) {
+    // One co-simulation per run is minutes of DEM: one run, so that a checkpoint is of it.
+    if (sc.controllers.size() != 1) {
+      throw InputError(path.string() + ": a live DEM load ([load.live]) runs one controller, " +
+                       "the scenario has " + std::to_string(sc.controllers.size()) +
+                       " [[run]] tables: keep one, or choose with --controller");
+    }
+    if (setup.controller.sample_period_s < 1e-6) {
+      throw InputError(root.section("controller").where("sample_period_s") +
+                       ": the coupling interval of a live DEM load must be at least 1e-6 s");
+    }
+  }
   // Validate every run before any starts.
   for (const auto kind : sc.controllers) {
     try {

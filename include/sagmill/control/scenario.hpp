@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "sagmill/control/cosimulation.hpp"
+#include "sagmill/control/dem_charge.hpp"
 #include "sagmill/control/dem_load.hpp"
 #include "sagmill/control/gear.hpp"
 #include "sagmill/control/metrics.hpp"
@@ -30,6 +32,22 @@ struct TargetSpec {
   std::optional<double> paper_target_rad_s;  ///< what the paper states, if anything
   std::optional<double> paper_v_op_rad_s;
   bool inside_design_region = true;
+};
+
+/// [load.live] of a DEM load: the run co-simulates the sweep's own DEM charge of the case
+/// (cosimulation.hpp, docs/control.md section 7) instead of interpolating the table; the
+/// table still sizes the motor and checks the reach, and the same scenario on it runs
+/// beside the live one for comparison.
+struct LiveLoad {
+  std::filesystem::path sweep;  ///< [load] sweep: the config whose case's mill is the charge
+  std::string sweep_hash;       ///< its config_hash
+  DemChargeOptions charge;      ///< warmup_s, warmup_average_s
+  DrumSpeedCoupling drum_speed = DrumSpeedCoupling::kLinear;
+  bool table = true;                   ///< also run the scenario on the table
+  double checkpoint_interval_s = 0.0;  ///< simulated seconds between checkpoints (0: none)
+  /// The live charge brings its own inertia (in its torque): the rigid charge of [mill],
+  /// referred to the motor, is taken out of the plant's J for the live run (kg m²).
+  double charge_inertia_motor_kg_m2 = 0.0;
 };
 
 /// A [[run]]'s own gains (keys c, k, epsilon, boundary_layer; kp, ki), over the scenario's.
@@ -61,6 +79,8 @@ struct Scenario {
   /// [motor.sizing]: the motor of the rule (setup.motor is it, with the total inertia).
   std::optional<SizedMotor> sized_motor;
   std::optional<SizingRule> sizing_rule;
+  /// [load.live]: co-simulated (then exactly one run).
+  std::optional<LiveLoad> live;
 };
 
 /// Command-line overrides; each one that is set goes into the config hash.
@@ -81,6 +101,14 @@ Scenario load_scenario(const std::filesystem::path& path, const ScenarioOverride
 
 /// The setup of one run of the scenario with `kind`.
 SimulationSetup setup_for(const Scenario& scenario, ControllerKind kind);
+
+/// The co-simulation of a live scenario's run with `kind`: setup_for() with the plant's J
+/// less the rigid charge, the gear and the load's step.
+CoSimulationSetup cosim_setup_for(const Scenario& scenario, ControllerKind kind);
+
+/// The live charge's mill: the [load] sweep's mill of the case, driven at the initial
+/// speed (the mill's).
+dem::MillSpec live_charge_spec(const Scenario& scenario);
 
 /// The scenario's reach check with another motor (the scenario's load, target and start):
 /// "" when it can hold the load, else the InputError's message (torque needed against
