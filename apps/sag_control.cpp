@@ -404,6 +404,15 @@ double mean_power_w(const ctl::TimeSeries& s, double t_from) {
   return n ? sum / static_cast<double>(n) : std::nan("");
 }
 
+// The motor's shaft work from the start to t_end (J): T_e held over each row's step, the
+// speed by the trapezoid (the run's own sum when the trace holds every sample).
+double energy_until(const ctl::TimeSeries& s, double t_end) {
+  double e = 0.0;
+  for (std::size_t i = 0; i + 1 < s.size() && s.t[i + 1] <= t_end + 1e-12; ++i)
+    e += s.torque_e[i] * 0.5 * (s.omega_m[i] + s.omega_m[i + 1]) * (s.t[i + 1] - s.t[i]);
+  return e;
+}
+
 nlohmann::json null_or(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
@@ -577,6 +586,9 @@ int run_live(const ctl::Scenario& sc, const LiveArgs& args, bool json,
                         {"load_energy_j", r.load_energy_j},
                         {"mean_power_last_window_w", null_or(mean_power_w(r.series, w_from))}};
     j.update(ctl::metrics_json(*r.metrics));
+    const double st = r.metrics->settling_time_s;
+    j["motor_energy_to_settle_j"] =
+        std::isfinite(st) && st > 0.0 ? nlohmann::json(energy_until(r.series, st)) : nullptr;
     return j;
   };
   doc["runs"].push_back(run_json(co.drive, "live"));
@@ -598,6 +610,12 @@ int run_live(const ctl::Scenario& sc, const LiveArgs& args, bool json,
         {"recovery_time_live_minus_table_s", null_or(lm.recovery_time_s - tm.recovery_time_s)},
         {"dip_live_minus_table_rad_s", null_or(lm.disturbance_dip - tm.disturbance_dip)},
         {"motor_energy_live_minus_table_j", co.drive.motor_energy_j - table->motor_energy_j},
+        {"motor_energy_to_settle_live_minus_table_j",
+         std::isfinite(lm.settling_time_s) && lm.settling_time_s > 0.0 &&
+                 std::isfinite(tm.settling_time_s) && tm.settling_time_s > 0.0
+             ? nlohmann::json(energy_until(co.drive.series, lm.settling_time_s) -
+                              energy_until(table->series, tm.settling_time_s))
+             : nlohmann::json(nullptr)},
         {"motor_energy_relative",
          (co.drive.motor_energy_j - table->motor_energy_j) / std::abs(table->motor_energy_j)},
         {"mean_power_last_window_live_minus_table_w", null_or(p_live - p_table)},

@@ -48,6 +48,7 @@ std::unique_ptr<DemCharge> DemCharge::for_restore(const dem::MillSpec& spec) {
 
 DemCharge::DemCharge(const dem::MillSpec& spec, double omega0, const DemChargeOptions& o)
     : DemCharge(driven(spec, omega0)) {
+  omega0_ = omega0;
   if (!(o.warmup_s >= 0.0) || !std::isfinite(o.warmup_s))
     throw InputError("load.live.warmup_s must be a finite number >= 0");
   if (!(o.warmup_average_s >= 0.0) || !(o.warmup_average_s <= o.warmup_s))
@@ -85,7 +86,7 @@ std::string DemCharge::describe() const {
       << rep.full_drum_length_m << " m drum (torque x " << m.full_drum_factor() << ")";
   }
   s << ", step " << m.simulation().time_step() << " s, filled in " << rep.settle_time_s
-    << " s, warmed up " << offset_s_ << " s at " << m.omega() << " rad/s";
+    << " s, warmed up " << offset_s_ << " s at " << omega0_ << " rad/s";
   return s.str();
 }
 
@@ -125,12 +126,14 @@ void DemCharge::save_state(io::CheckpointFile& file) const {
   mill_->save_state(file);
   file.put_f64("charge.dem.offset_s", offset_s_);
   file.put_f64("charge.dem.initial_torque_n_m", initial_torque_);
+  file.put_f64("charge.dem.omega0_rad_s", omega0_);
 }
 
 void DemCharge::restore_state(const io::CheckpointFile& file) {
   mill_->restore_state(file);
   offset_s_ = file.get_f64("charge.dem.offset_s");
   initial_torque_ = file.get_f64("charge.dem.initial_torque_n_m");
+  omega0_ = file.get_f64("charge.dem.omega0_rad_s");
 }
 
 }  // namespace sagmill::control

@@ -356,3 +356,91 @@ TEST(SagControl, TuneSearchesThePiGainsToo) {
 }
 
 }  // namespace
+
+namespace {
+
+// A live DEM load small enough for CI: cosim-disturbance.toml with the shipped table and
+// sweep named by absolute path, a 0.05 s warm-up, 0.1 s of co-simulation with a checkpoint
+// at 0.05 s and the load step at 0.06 s (after it).
+std::string small_live_scenario() {
+  std::ifstream in(data_path("scenarios/cosim-disturbance.toml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  };
+  const std::string data = data_path("");
+  for (int i = 0; i < 2; ++i)
+    replace("\"../loads/", "\"" + data + "/loads/");
+  for (int i = 0; i < 2; ++i)
+    replace("\"../sweeps/", "\"" + data + "/sweeps/");
+  replace("duration_s = 12.0", "duration_s = 0.1");
+  replace("step_time_s = 5.0", "step_time_s = 0.06");
+  replace("warmup_s = 8.0", "warmup_s = 0.05");
+  replace("warmup_average_s = 2.0", "warmup_average_s = 0.02");
+  replace("checkpoint_interval_s = 0.0", "checkpoint_interval_s = 0.05");
+  replace("name = \"cosim-disturbance\"", "name = \"live\"");
+  return text;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(SagControl, ALiveDemLoadRunsBesideItsTableAndResumesBitForBit) {
+  sagmill::test::TempDir dir;
+  const auto cfg = dir / "live.toml";
+  sagmill::io::write_file_atomically(cfg, small_live_scenario());
+  const auto first = dir / "first";
+  const auto r =
+      run_command(control("run " + cfg.string() + " --json --quiet --out " + first.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["runs"].size(), 2u);
+  EXPECT_EQ(j["runs"][0]["load"], "live");
+  EXPECT_EQ(j["runs"][1]["load"], "table");
+  const auto& co = j["cosim"];
+  EXPECT_EQ(co["particles"].get<int>(), 1250);  // the drive-load sweep's slice of the case
+  EXPECT_EQ(co["full_drum_factor"].get<double>(), 8.0);
+  EXPECT_EQ(co["intervals"].get<int>(), 100);
+  EXPECT_GT(co["dem_steps"].get<int>(), 300);
+  EXPECT_GT(co["wall"]["dem_s"].get<double>(), 0.0);
+  EXPECT_GT(co["wall"]["cvode_s"].get<double>(), 0.0);
+  EXPECT_LE(co["wall"]["dem_s"].get<double>() + co["wall"]["cvode_s"].get<double>(),
+            co["wall"]["loop_s"].get<double>());
+  // The live charge's inertia is in its torque: the plant's J is the table run's less it.
+  EXPECT_NEAR(
+      co["plant_inertia_kg_m2"].get<double>() + co["charge_inertia_removed_kg_m2"].get<double>(),
+      j["scenario"]["motor"]["inertia_kg_m2"].get<double>(), 1e-9);
+  EXPECT_TRUE(j.contains("comparison"));
+  const auto live_csv = slurp(first / "live_improved.csv");
+  EXPECT_NE(live_csv.find("torque_charge_mill_n_m"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(first / "live_improved_table.csv"));
+  ASSERT_TRUE(std::filesystem::exists(first / "live_improved.sgck"));  // the one at 0.05 s
+
+  // Resumed from the checkpoint at 0.05 s, elsewhere: the same trace, byte for byte.
+  const auto second = dir / "second";
+  std::filesystem::create_directories(second);
+  std::filesystem::copy_file(first / "live_improved.sgck", second / "live_improved.sgck");
+  const auto again = run_command(
+      control("resume " + (second / "live_improved.sgck").string() + " --json --quiet"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_TRUE(nlohmann::json::parse(again.out)["cosim"]["resumed"].get<bool>());
+  EXPECT_EQ(slurp(second / "live_improved.csv"), live_csv);
+
+  // A scenario edited since is refused, with exit code 2.
+  sagmill::io::write_file_atomically(cfg, small_live_scenario() + "\n# edited\n");
+  const auto edited =
+      run_command(control("resume " + (second / "live_improved.sgck").string() + " --quiet"));
+  EXPECT_EQ(edited.exit_code, 2) << edited.err;
+  EXPECT_NE(edited.err.find("changed since the run began"), std::string::npos) << edited.err;
+  // So is a live scenario with two runs.
+  sagmill::io::write_file_atomically(cfg, small_live_scenario() + "[[run]]\ncontroller = \"pi\"\n");
+  const auto two = run_command(control("run " + cfg.string() + " --quiet"));
+  EXPECT_EQ(two.exit_code, 2);
+  EXPECT_NE(two.err.find("runs one controller"), std::string::npos) << two.err;
+}
+
+}  // namespace

@@ -57,6 +57,7 @@ class DemCharge : public ChargeModel {
   std::unique_ptr<dem::Mill> mill_;
   double offset_s_ = 0.0;  // mill time where the coupling's clock is 0 (the warm-up's end)
   double initial_torque_ = 0.0;
+  double omega0_ = 0.0;  // the warm-up's speed
   double setup_wall_s_ = 0.0;
 };
 
