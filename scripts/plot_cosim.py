@@ -111,13 +111,15 @@ def main():
         else:
             tc = column(rows, "torque_charge_mill_n_m")
             axc.plot(t, [v / 1e3 for v in tc], color="C3", lw=0.3, alpha=0.35,
-                     label="live charge, mean over each %.3g ms interval" % (1e3 * co["coupling_interval_s"]))
-            axc.plot(t, [v / 1e3 for v in running_mean(t, tc, 0.1)], color="C3", lw=1.2,
-                     label="live charge, 0.1 s running mean")
+                     label="live DEM charge, mean over each %.3g ms interval" % (1e3 * co["coupling_interval_s"]))
+            # What the drive integrated (the load step's scale included), back at the mill.
+            held = [v * n * eta for v in column(rows, "torque_load_n_m")]
+            axc.plot(t, [v / 1e3 for v in running_mean(t, held, 0.1)], color="C3", lw=1.2,
+                     label="live, as the drive met it (n η T_load), 0.1 s running mean")
     axw.axhline(sc["target"]["target_speed_rad_s"], color="k", ls=":", lw=0.8, label="target n V_op")
     axw.set_ylabel("motor speed (rad/s)")
     axw.set_title("(a) motor speed", fontsize=9)
-    fig.suptitle("%s: %s" % (sc["name"], co["charge"]), fontsize=7)
+    fig.suptitle("%s: %s" % (sc["name"], co["charge"].replace(", step", ",\nstep", 1)), fontsize=7)
     axw.legend(fontsize=7)
     axt.set_ylabel("T_e (kN m)")
     axt.set_title("(b) motor torque (T_max = %.4g kN m)" % (sc["motor"]["max_torque_n_m"] / 1e3), fontsize=9)
@@ -132,7 +134,7 @@ def main():
     axi.legend(fontsize=7)
     for a in axes:
         a.grid(alpha=0.3)
-    fig.tight_layout(rect=(0, 0.02, 1, 0.985))
+    fig.tight_layout(rect=(0, 0.02, 1, 0.975))
     gen = doc["generator"]
     text = "%s %s (%s) %s" % (gen["tool"], gen["version"], gen["git_revision"], gen["config_hash"])
     fig.text(0.01, 0.005, text, fontsize=6, color="0.4")

@@ -92,6 +92,10 @@ TEST(CoSimulation, AnAnalyticChargeFollowsTheCvodeOnlyRunWithinTheLagBound) {
   const double order = p.max_error / h.max_error;
   EXPECT_GT(order, 1.6);  // first order in the interval
   EXPECT_LT(order, 2.4);
+  // The work the charge took in its own steps is the work the plant's load took at the
+  // motor less the gear's loss (driving: T_motor = T_mill / (n η)), up to the lag's share.
+  EXPECT_NEAR(p.co.charge_energy_j / sc.gear.efficiency, p.co.drive.load_energy_j,
+              1e-3 * std::abs(p.co.drive.load_energy_j));
   // Every interval took the charge's 44 steps.
   EXPECT_EQ(p.co.charge_steps, 44u * p.co.intervals);
 }
