@@ -1,7 +1,9 @@
 // sag_control: the SAG mill's PMSM drive under sliding mode (or PI) speed control, the
-// plant integrated by CVODE between controller samples (the paper's §4).
+// plant integrated by CVODE between controller samples (the paper's §4); with a live DEM
+// load, co-simulated with the DEM charge (docs/control.md section 7).
 //   sag_control run SCENARIO.toml [--json] [--out DIR [--force]] [--trace-rows N] ...
 //   sag_control tune SCENARIO.toml [--json] [--max-evals N] [--algorithm NAME] ...
+//   sag_control resume CHECKPOINT.sgck [--out DIR]  continues a live co-simulation
 //   sag_control inertia SCENARIO.toml [--json]   the mill's inertia, part by part
 //   sag_control size SCENARIO.toml [--json]      the sized motor beside the paper's, and
 //                                                the reach of each on the scenario's load
