@@ -3,13 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <numeric>
 #include <system_error>
 #include <tuple>
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/IOStream.hpp>
+#include <assimp/IOSystem.hpp>
 #include <assimp/Importer.hpp>
+
+#include "sagmill/dem/drum/mesh_precheck.hpp"
 
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/config.hpp"
@@ -34,8 +39,9 @@ MeshImportOptions MeshImportOptions::from_config(const io::ConfigSection& mesh) 
   o.recentre = mesh.get_bool("recentre", o.recentre);
   o.orientation = mesh.get_string("orientation", o.orientation, {"inward", "keep", "flip"});
   o.limits.require_closed = mesh.get_bool("expect_closed", o.limits.require_closed);
-  o.limits.max_triangles = static_cast<std::size_t>(mesh.get_int(
-      "max_triangles", static_cast<std::int64_t>(o.limits.max_triangles), 1, 50'000'000));
+  o.limits.max_triangles = static_cast<std::size_t>(
+      mesh.get_int("max_triangles", static_cast<std::int64_t>(o.limits.max_triangles), 1,
+                   static_cast<std::int64_t>(MeshLimits::kMaxTrianglesCeiling)));
   return o;
 }
 
@@ -115,37 +121,25 @@ TriangleMesh place_mesh(const TriangleMesh& raw, const MeshImportOptions& o) {
   return weld(v, raw.triangles(), "mesh");
 }
 
-TriangleMesh import_mesh(const fs::path& file, const MeshImportOptions& o) {
-  const std::string src = file.string();
-  std::error_code ec;
-  if (!fs::exists(file, ec)) throw InputError(src + ": mesh file does not exist");
-  if (!fs::is_regular_file(file, ec)) throw InputError(src + ": not a regular file");
-  const std::uintmax_t bytes = fs::file_size(file, ec);
-  if (ec) throw InputError(src + ": cannot read the file size: " + ec.message());
-  if (bytes == 0) throw InputError(src + ": mesh file is empty");
-  if (bytes > o.max_file_bytes) {
-    throw InputError(src + ": mesh file is " + std::to_string(bytes) + " bytes, more than the " +
-                     std::to_string(o.max_file_bytes) + " allowed");
-  }
+namespace {
 
-  Assimp::Importer importer;
-  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
-                              aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
-                                  aiComponent_COLORS | aiComponent_TEXCOORDS |
-                                  aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
-                                  aiComponent_TEXTURES | aiComponent_LIGHTS | aiComponent_CAMERAS);
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      src, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_RemoveComponent |
-               aiProcess_SortByPType | aiProcess_PreTransformVertices);
-  if (!scene) {
-    throw InputError(src + ": cannot read as a mesh (assimp: " + importer.GetErrorString() + ")");
-  }
+// Refuses every file but the buffer assimp is reading: an OBJ's `mtllib` (or any reader's
+// reference to another file) must not open files on the user's disk, nor block on a FIFO.
+class NoOtherFiles : public Assimp::IOSystem {
+ public:
+  bool Exists(const char*) const override { return false; }
+  char getOsSeparator() const override { return '/'; }
+  Assimp::IOStream* Open(const char*, const char*) override { return nullptr; }
+  void Close(Assimp::IOStream*) override {}
+};
+
+// assimp's meshes as one triangle list (points and lines dropped); stops once over the
+// limit, which the caller reports.
+TriangleMesh triangles_of(const aiScene& scene, const MeshLimits& limits, const std::string& src) {
   std::vector<Vec3> verts;
   std::vector<TriangleMesh::Triangle> tris;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh* mesh = scene.mMeshes[m];
     const auto base = static_cast<std::uint32_t>(verts.size());
     for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
       const aiVector3D& p = mesh->mVertices[i];
@@ -157,12 +151,75 @@ TriangleMesh import_mesh(const fs::path& file, const MeshImportOptions& o) {
       if (face.mNumIndices != 3) continue;  // points and lines are not surfaces
       tris.push_back({base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
-    if (tris.size() > o.limits.max_triangles) break;  // reported by validate_mesh
+    if (tris.size() > limits.max_triangles) {
+      throw InputError(src + ": the mesh has at least " + std::to_string(tris.size()) +
+                       " triangles, more than the limit of " +
+                       std::to_string(limits.max_triangles) + " ([drum.mesh] max_triangles; " +
+                       "raise it, up to " + std::to_string(MeshLimits::kMaxTrianglesCeiling) +
+                       ", to accept a larger mesh)");
+    }
   }
-  TriangleMesh placed = place_mesh(TriangleMesh(std::move(verts), std::move(tris), src), o);
+  return TriangleMesh(std::move(verts), std::move(tris), src);
+}
+
+}  // namespace
+
+TriangleMesh import_mesh_from_memory(std::string_view bytes, std::string_view format,
+                                     const MeshImportOptions& o, std::string_view source) {
+  const std::string src(source);
+  const MeshInputFormat f = mesh_input_format(format, src);
+  (void)precheck_mesh_input(bytes, f, o, src);
+
+  Assimp::Importer importer;
+  importer.SetIOHandler(new NoOtherFiles);  // the importer owns it
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
+                              aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
+                                  aiComponent_COLORS | aiComponent_TEXCOORDS |
+                                  aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS |
+                                  aiComponent_TEXTURES | aiComponent_LIGHTS | aiComponent_CAMERAS);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // ValidateDataStructure runs first (before the other steps): a face index out of range
+  // (which the PLY reader passes on) is refused before Triangulate and JoinIdenticalVertices
+  // would read past the vertices.
+  const aiScene* scene = importer.ReadFileFromMemory(
+      bytes.data(), bytes.size(),
+      aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+          aiProcess_RemoveComponent | aiProcess_SortByPType | aiProcess_PreTransformVertices,
+      mesh_format_extension(f));
+  if (!scene) {
+    throw InputError(src + ": cannot read as a mesh (assimp: " + importer.GetErrorString() + ")");
+  }
+  TriangleMesh placed = place_mesh(triangles_of(*scene, o.limits, src), o);
   validate_mesh(placed, o.limits, src);
   orient(placed, o.orientation);
   return placed;
+}
+
+TriangleMesh import_mesh(const fs::path& file, const MeshImportOptions& o) {
+  const std::string src = file.string();
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw InputError(src + ": mesh file does not exist");
+  if (fs::is_directory(file, ec)) throw InputError(src + ": is a directory, not a mesh file");
+  if (!fs::is_regular_file(file, ec)) throw InputError(src + ": not a regular file");
+  const std::uintmax_t bytes = fs::file_size(file, ec);
+  if (ec) throw InputError(src + ": cannot read the file size: " + ec.message());
+  const MeshInputFormat format = mesh_input_format(file.extension().string(), src);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(src + ": cannot open the mesh file");
+  // One pass in constant memory before the file is held in memory and parsed: a file over
+  // the limits costs the time to read it, not the mesh it claims.
+  (void)precheck_mesh_input(in, bytes, format, o, src);
+  std::string content(static_cast<std::size_t>(bytes), '\0');
+  in.clear();
+  in.seekg(0);
+  in.read(content.data(), static_cast<std::streamsize>(bytes));
+  if (static_cast<std::uintmax_t>(in.gcount()) != bytes || in.peek() != EOF) {
+    throw InputError(src + ": the file changed while it was read (its size is no longer " +
+                     std::to_string(bytes) + " bytes)");
+  }
+  // The checked bytes are the parsed bytes: the same checks run again on them (cheap).
+  return import_mesh_from_memory(content, mesh_format_extension(format), o, src);
 }
 
 namespace {

@@ -110,7 +110,9 @@ class TriangleMesh {
 struct MeshLimits {
   double min_extent_m = 1e-3;   ///< largest bounding-box side must be at least this
   double max_extent_m = 100.0;  ///< and at most this
+  /// `[drum.mesh] max_triangles`: at most kMaxTrianglesCeiling.
   std::size_t max_triangles = 5'000'000;
+  static constexpr std::size_t kMaxTrianglesCeiling = 50'000'000;
   bool require_closed = true;  ///< every edge shared by exactly two triangles
   /// A triangle is degenerate when its area is below this × (largest bounding-box side)².
   double degenerate_area_rel = 1e-14;
