@@ -22,7 +22,7 @@ if [[ "${SAGMILL_FUZZ_CI:-1}" != 0 ]] && command -v clang++ >/dev/null 2>&1; the
   cmake -S . -B "$fuzz" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSAGMILL_FUZZ=ON -DSAGMILL_BUILD_TESTS=OFF \
     -DSAGMILL_BUILD_BENCHMARKS=OFF
-  cmake --build "$fuzz" -j "$jobs" --target fuzz_config fuzz_csv fuzz_model
+  cmake --build "$fuzz" -j "$jobs" --target fuzz_config fuzz_csv fuzz_model fuzz_mesh
   ctest --test-dir "$fuzz" -L fuzz -j "$jobs" --output-on-failure
 fi
 if command -v doxygen >/dev/null 2>&1; then

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -672,6 +673,30 @@ TEST(SagDem, AnUnwritableOutputIsRefusedBeforeTheWorkWithExitCode2) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
   }
+}
+
+TEST(SagDem, AMeshFileOverTheTriangleLimitIsRefusedFromItsHeaderWithExitCode2) {
+  // Issue 18, defect 4: a binary STL claiming 1e7 triangles (500 MB, here a sparse file)
+  // was read whole by assimp before the limit was applied.
+  TempDir dir;
+  std::string header(80, ' ');
+  const std::uint32_t n = 10'000'000;
+  for (int i = 0; i < 4; ++i)
+    header.push_back(static_cast<char>((n >> (8 * i)) & 0xffu));
+  sagmill::io::write_file_atomically(dir / "huge.stl", header);
+  ASSERT_EQ(truncate((dir / "huge.stl").c_str(), static_cast<off_t>(84 + 50ull * n)), 0);
+  const fs::path cfg = dir / "c.toml";
+  sagmill::io::write_file_atomically(
+      cfg, replaced(small_config("[output]\nvtk = false\npng = false\n"), "[drum.lifters]",
+                    "[drum.mesh]\nfile = \"huge.stl\"\n[drum.lifters]"));
+  const auto r = run_command(dem("run " + cfg.string() + " --out " + (dir / "out").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find((dir / "huge.stl").string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the binary STL header says 10000000 triangles, more than the limit of "
+                       "5000000 ([drum.mesh] max_triangles"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 TEST(SagDem, ExitCodesFollowTheConvention) {
