@@ -229,6 +229,15 @@ TEST(MeshPrecheck, TextShapesAssimpMisreadsAreRefused) {
   expect_has(memory_error(std::string(kTetObj) + "f 1 2 3000000000\n", "obj"),
              "OBJ line 9: a face index beyond 2^31");
   expect_has(memory_error("  solid x\nfacet normal 0 0 1\n", "stl"), "blanks before 'solid'");
+  // Parts assimp makes a mesh and a node of (about 2 KiB for a 4-byte line) are capped.
+  std::string objects;
+  for (std::uint64_t i = 0; i <= kMeshMaxParts; ++i)
+    objects += "o x\n";
+  expect_has(memory_error(objects, "obj"), "the OBJ has more than 100000 o, g, usemtl and mtllib");
+  std::string solids;
+  for (std::uint64_t i = 0; i <= kMeshMaxParts; ++i)
+    solids += "solid x\nendsolid x\n";
+  expect_has(memory_error(solids, "stl"), "the ASCII STL has more than 100000 solids");
   // CRLF line ends are fine.
   std::string crlf;
   for (char c : std::string(kTetObj))

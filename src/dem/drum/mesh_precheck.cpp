@@ -200,9 +200,14 @@ MeshInputSurvey check_stl(Reader& r, u64 bytes, const MeshImportOptions& o,
   check_text_size(bytes, "ASCII STL", o, src);
   // assimp makes one triangle of every three "vertex" keywords (followed by a blank), so
   // their count over 3 bounds the triangles whatever else the file holds.
+  // Each solid is a mesh and a node: assimp starts one at a "solid" after a blank, a line
+  // end or the start of the file (not the one in "endsolid").
   static constexpr char kWord[] = "vertex";
-  u64 words = 0;
-  int matched = 0;
+  static constexpr char kSolid[] = "solid";
+  u64 words = 0, solids = 0;
+  int matched = 0, solid_matched = 0;
+  bool after_blank = true;  // the previous byte is a blank or line end, or there is none
+  bool solid_at_blank = false;
   auto feed = [&](int c) {
     if (matched == 6) {
       if (stl_vertex_delimiter(c)) ++words;
@@ -213,12 +218,30 @@ MeshInputSurvey check_stl(Reader& r, u64 bytes, const MeshImportOptions& o,
     } else {
       matched = c == 'v' ? 1 : 0;
     }
+    if (solid_matched == 0) solid_at_blank = after_blank;
+    if (c >= 0 && c == kSolid[solid_matched]) {
+      if (++solid_matched == 5) {
+        solids += solid_at_blank ? 1 : 0;
+        solid_matched = 0;
+      }
+    } else {
+      solid_matched = 0;
+      if (c == 's') {
+        solid_at_blank = after_blank;
+        solid_matched = 1;
+      }
+    }
+    after_blank = stl_vertex_delimiter(c);
   };
   for (std::size_t i = 0; i < n; ++i)
     feed(static_cast<unsigned char>(head[i]));
   for (int c = r.get(); c >= 0; c = r.get()) {
     feed(c);
     if (words / 3 > o.limits.max_triangles) break;  // no need to read on
+    if (solids > kMeshMaxParts) {
+      throw InputError(src + ": the ASCII STL has more than " + str(kMeshMaxParts) +
+                       " solids (assimp makes a mesh of each): merge them");
+    }
   }
   feed(-1);
   if (words == 0) {
@@ -292,9 +315,15 @@ u64 obj_face_vertices(const std::string& line, u64 lineno, const std::string& sr
 MeshInputSurvey check_obj(Reader& r, u64 bytes, const MeshImportOptions& o,
                           const std::string& src) {
   check_text_size(bytes, "OBJ", o, src);
-  u64 vertices = 0, triangles = 0, lineno = 1;
+  u64 vertices = 0, triangles = 0, parts = 0, lineno = 1;
   std::string line;
   auto process = [&] {
+    if (!line.empty() && (line[0] == 'o' || line[0] == 'g' || line[0] == 'u' || line[0] == 'm') &&
+        ++parts > kMeshMaxParts) {
+      throw InputError(src + ": the OBJ has more than " + str(kMeshMaxParts) +
+                       " o, g, usemtl and mtllib lines (by line " + str(lineno) +
+                       "; assimp makes an object or mesh of each): merge the parts");
+    }
     if (line.size() >= 2 && line[0] == 'v' && obj_blank(line[1])) {
       check_vertices(++vertices, "the OBJ has, by line " + str(lineno) + ",", o, src);
     } else if (!line.empty() && line[0] == 'f') {

@@ -35,6 +35,10 @@ inline constexpr std::uint64_t kMeshFileBytesPerTriangle = 1024;
 inline constexpr std::uint64_t kMeshFileFixedBytes = std::uint64_t{1} << 20;
 /// A vertex count above this × max_triangles is refused (a triangle soup has 3).
 inline constexpr std::uint64_t kMeshVerticesPerTriangle = 3;
+/// At most this many ASCII STL solids, or OBJ lines that may start a new object or mesh
+/// (`o`, `g`, `usemtl`, `mtllib`): assimp makes a mesh and a node of about 1 KiB each for
+/// every one, which a file of 12-byte lines could otherwise multiply.
+inline constexpr std::uint64_t kMeshMaxParts = 100'000;
 /// An OBJ line longer than this is refused (it is buffered to count its face's vertices).
 inline constexpr std::size_t kObjMaxLineBytes = std::size_t{1} << 20;
 
