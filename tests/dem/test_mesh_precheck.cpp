@@ -105,7 +105,8 @@ TEST(MeshPrecheck, ABinaryStlHeaderCountThatDisagreesWithTheFileSizeIsRefused) {
   // A binary header that starts with "solid" (some exporters write one) and a wrong count:
   // no ASCII facets either, and the message says both.
   std::string solid = binary_stl_header(7, "solid part") + tet.substr(84);
-  expect_has(memory_error(solid, "stl"), "the ASCII STL has no 'vertex' lines; as a binary STL");
+  expect_has(memory_error(solid, "stl"),
+             "; as a binary STL (whose header may start with 'solid' too) its header says 7");
   expect_has(memory_error(solid, "stl"),
              "says 7 triangles, which take 434 bytes, but the file has 284");
   expect_has(memory_error(binary_stl_header(0), "stl"), "the binary STL header says 0 triangles");
@@ -125,7 +126,7 @@ TEST(MeshPrecheck, AnObjOrAsciiStlOverASmallLimitIsRefusedFromItsLines) {
   write_mesh(dir / "a.stl", drum, MeshFileFormat::stl_ascii);
   const std::string stl = import_error(dir / "a.stl", small);
   expect_has(stl, (dir / "a.stl").string());
-  expect_has(stl, "'vertex' lines, i.e. 301 triangles, more than the limit of 300");
+  expect_has(stl, "301 triangles, more than the limit of 300 ([drum.mesh] max_triangles");
   // Within the limit, both import.
   MeshImportOptions enough;
   enough.limits.max_triangles = drum.num_triangles();
@@ -215,6 +216,15 @@ TEST(MeshPrecheck, APlyListLongerThanItsDataIsRefused) {
   negative.replace(at, 8, "int int");
   negative += std::string(36, '\0') + "\xff\xff\xff\xfd" + std::string(12, '\0');
   expect_has(memory_error(negative, "ply"), "has a list of negative length -3");
+  // Found by fuzz_mesh (a leak under AddressSanitizer, seed
+  // tests/fuzz/mesh/regress-tristrips-binary-be.ply): assimp 5.2.5 keeps one triangle of a
+  // strip of four and leaks the rest, so strips are refused.
+  const std::string strip =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement tristrips 1\nproperty list int int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 2 3\n";
+  expect_has(memory_error(strip, "ply"),
+             "PLY line 7: triangle strips (element tristrips) are not read");
   // A header sagmill does not read fully is refused rather than guessed.
   expect_has(
       memory_error("ply\nformat ascii 1.0\nelement vertex 1\nfrobnicate\nend_header\n", "ply"),
@@ -226,9 +236,21 @@ TEST(MeshPrecheck, TextShapesAssimpMisreadsAreRefused) {
              "OBJ line 9 ends with a backslash (a line continuation)");
   expect_has(memory_error("v 0 0 0\rv 1 0 0\r", "obj"), "carriage return not followed");
   expect_has(memory_error(std::string("v 0 0 0\n\0f 1 1 1\n", 17), "obj"), "NUL byte");
+  expect_has(memory_error(std::string(kTetObj) + "f 1 x 3\n", "obj"),
+             "OBJ line 9: a face index that is 0 or not a number");
   expect_has(memory_error(std::string(kTetObj) + "f 1 2 3000000000\n", "obj"),
              "OBJ line 9: a face index beyond 2^31");
   expect_has(memory_error("  solid x\nfacet normal 0 0 1\n", "stl"), "blanks before 'solid'");
+  // Found by fuzz_mesh (a leak under AddressSanitizer, seed
+  // tests/fuzz/mesh/regress-stl-facet-of-two-vertices.stl): assimp 5.2 leaks the mesh it
+  // builds on every error it throws, so only well-formed ASCII STL reaches it.
+  const std::string facet = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n";
+  expect_has(memory_error(facet + "vertex 1 0 0\nendloop\nendfacet\nendsolid t\n", "stl"),
+             "ASCII STL line 6: expected 'vertex', found 'endloop'");
+  expect_has(memory_error(facet + "vertex 1 0 0\n", "stl"), "expected 'vertex', found ''");
+  expect_has(memory_error("solid " + std::string(1100, 'n') + "\n", "stl"),
+             "a word longer than 1000 bytes");
+  expect_has(memory_error(facet + "vertex 1 nan 0\n", "stl"), "'nan' is not a number");
   // Parts assimp makes a mesh and a node of (about 2 KiB for a 4-byte line) are capped.
   std::string objects;
   for (std::uint64_t i = 0; i <= kMeshMaxParts; ++i)

@@ -146,9 +146,7 @@ void check_text_byte(int c, Reader& r, u64 line, const std::string& flavour,
 
 // --- STL ---
 
-bool stl_vertex_delimiter(int c) {
-  return c < 0 || c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == 0;
-}
+bool ply_real(const std::string& t);
 
 MeshInputSurvey check_stl(Reader& r, u64 bytes, const MeshImportOptions& o,
                           const std::string& src) {
@@ -198,63 +196,102 @@ MeshInputSurvey check_stl(Reader& r, u64 bytes, const MeshImportOptions& o,
                      " bytes; and it does not start with 'solid' as an ASCII STL does");
   }
   check_text_size(bytes, "ASCII STL", o, src);
-  // assimp makes one triangle of every three "vertex" keywords (followed by a blank), so
-  // their count over 3 bounds the triangles whatever else the file holds.
-  // Each solid is a mesh and a node: assimp starts one at a "solid" after a blank, a line
-  // end or the start of the file (not the one in "endsolid").
-  static constexpr char kWord[] = "vertex";
-  static constexpr char kSolid[] = "solid";
-  u64 words = 0, solids = 0;
-  int matched = 0, solid_matched = 0;
-  bool after_blank = true;  // the previous byte is a blank or line end, or there is none
-  bool solid_at_blank = false;
-  auto feed = [&](int c) {
-    if (matched == 6) {
-      if (stl_vertex_delimiter(c)) ++words;
-      matched = 0;
-    }
-    if (c >= 0 && c == kWord[matched]) {
-      ++matched;
-    } else {
-      matched = c == 'v' ? 1 : 0;
-    }
-    if (solid_matched == 0) solid_at_blank = after_blank;
-    if (c >= 0 && c == kSolid[solid_matched]) {
-      if (++solid_matched == 5) {
-        solids += solid_at_blank ? 1 : 0;
-        solid_matched = 0;
-      }
-    } else {
-      solid_matched = 0;
-      if (c == 's') {
-        solid_at_blank = after_blank;
-        solid_matched = 1;
-      }
-    }
-    after_blank = stl_vertex_delimiter(c);
+  // The grammar of an ASCII STL, strictly: assimp 5.2's reader leaks the mesh it was
+  // building on every error it throws (a facet of two vertices, a name of 1024 bytes, an
+  // end inside a facet: found by fuzz_mesh), so only files it reads without one pass.
+  std::size_t hi = 0;  // the next byte of `head` still to tokenize
+  u64 lineno = 1;
+  bool newline_before = false;  // a line end since the previous token
+  auto next_byte = [&]() -> int {
+    if (hi < n) return static_cast<unsigned char>(head[hi++]);
+    return r.get();
   };
-  for (std::size_t i = 0; i < n; ++i)
-    feed(static_cast<unsigned char>(head[i]));
-  for (int c = r.get(); c >= 0; c = r.get()) {
-    feed(c);
-    if (words / 3 > o.limits.max_triangles) break;  // no need to read on
-    if (solids > kMeshMaxParts) {
+  int pending = -2;  // a byte read ahead
+  auto get = [&]() -> int {
+    const int c = pending != -2 ? pending : next_byte();
+    pending = -2;
+    return c;
+  };
+  auto blank = [](int c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  // An error in the grammar; a file of 84 bytes or more may be a binary STL whose header
+  // starts with "solid" (some exporters write one) and whose count is wrong.
+  auto fail = [&](const std::string& what) {
+    std::string m = src + ": ASCII STL line " + str(lineno) + ": " + what;
+    if (n == 84) {
+      m += "; as a binary STL (whose header may start with 'solid' too) its header says " +
+           str(count) + " triangles, which take " + str(84 + 50 * u64{count}) +
+           " bytes, but the file has " + str(bytes) + " bytes";
+    }
+    throw InputError(m);
+  };
+  auto token = [&]() {
+    std::string t;
+    newline_before = false;
+    int c = get();
+    for (; blank(c); c = get()) {
+      if (c == '\n') {
+        ++lineno;
+        newline_before = true;
+      }
+    }
+    for (; c >= 0 && !blank(c); c = get()) {
+      if (c < 0x20 || c == 0x7f)
+        fail("a control character (byte " + str(static_cast<u64>(c)) + ")");
+      t.push_back(static_cast<char>(c));
+      if (t.size() > 1000) {
+        fail("a word longer than 1000 bytes (assimp 5.2 refuses names of 1024 and leaks on it)");
+      }
+    }
+    pending = c;
+    return t;
+  };
+  auto rest_of_line = [&] {  // a solid's name: words up to the line end
+    for (;;) {
+      const std::string t = token();
+      if (t.empty()) return std::string();
+      if (newline_before) return t;
+      if (t == "facet" || t == "vertex" || t == "endsolid" || t == "solid" || t == "endfacet" ||
+          t == "outer" || t == "loop" || t == "endloop" || t == "normal") {
+        fail("a solid's name holds '" + t + "'");
+      }
+    }
+  };
+  auto expect = [&](const std::string& t, const char* want) {
+    if (t != want) fail(std::string("expected '") + want + "', found '" + t.substr(0, 40) + "'");
+  };
+  auto number = [&] {
+    const std::string t = token();
+    if (!ply_real(t)) fail("'" + t.substr(0, 40) + "' is not a number");
+  };
+  u64 facets = 0, solids = 0;
+  std::string t = token();
+  while (!t.empty()) {
+    expect(t, "solid");
+    if (++solids > kMeshMaxParts) {
       throw InputError(src + ": the ASCII STL has more than " + str(kMeshMaxParts) +
                        " solids (assimp makes a mesh of each): merge them");
     }
+    t = rest_of_line();
+    while (t == "facet") {
+      expect(token(), "normal");
+      number(), number(), number();
+      expect(token(), "outer");
+      expect(token(), "loop");
+      for (int k = 0; k < 3; ++k) {
+        expect(token(), "vertex");
+        number(), number(), number();
+      }
+      expect(token(), "endloop");
+      expect(token(), "endfacet");
+      check_triangles(++facets, "the ASCII STL has, by line " + str(lineno) + ",", o, src);
+      t = token();
+    }
+    if (t.empty()) break;  // assimp reads a missing endsolid as the end
+    expect(t, "endsolid");
+    t = rest_of_line();
   }
-  feed(-1);
-  if (words == 0) {
-    const u64 needed = 84 + 50 * u64{count};
-    throw InputError(src + ": the ASCII STL has no 'vertex' lines" +
-                     (n == 84 ? "; as a binary STL (whose header may start with 'solid' too) "
-                                "its header says " +
-                                    str(count) + " triangles, which take " + str(needed) +
-                                    " bytes, but the file has " + str(bytes) + " bytes"
-                              : std::string()));
-  }
-  check_triangles(words / 3, "the ASCII STL has " + str(words) + " 'vertex' lines, i.e.", o, src);
-  return {MeshInputFormat::stl, "ASCII STL", bytes, words / 3, words};
+  if (facets == 0) fail("the ASCII STL has no facets");
+  return {MeshInputFormat::stl, "ASCII STL", bytes, facets, 3 * facets};
 }
 
 // --- OBJ ---
@@ -301,7 +338,10 @@ u64 obj_face_vertices(const std::string& line, u64 lineno, const std::string& sr
         throw InputError(src + ": OBJ line " + str(lineno) + ": a face index beyond 2^31 - 1");
       }
       const int ival = static_cast<int>(value);
-      if (ival == 0) return k;  // assimp refuses the file ("Invalid face index")
+      if (ival == 0) {  // assimp throws "Invalid face index" (OBJ counts from 1)
+        throw InputError(src + ": OBJ line " + str(lineno) +
+                         ": a face index that is 0 or not a number (OBJ counts vertices from 1)");
+      }
       if (ival < 0) ++step;
       for (int t = ival / 10; t != 0; t /= 10)
         ++step;
@@ -394,7 +434,7 @@ struct PlyElement {
   std::string name;
   u64 count = 0;
   std::vector<PlyProperty> properties;
-  bool faces() const { return name == "face" || name == "tristrips"; }
+  bool faces() const { return name == "face"; }
   u64 fixed_bytes() const {  // the least one binary instance takes
     u64 b = 0;
     for (const PlyProperty& p : properties)
@@ -523,6 +563,14 @@ MeshInputSurvey check_ply(Reader& r, u64 bytes, const MeshImportOptions& o,
       if (t.size() != 3) refuse("expected 'element NAME COUNT'");
       if (!elements.empty() && elements.back().properties.empty()) {
         refuse("element '" + elements.back().name + "' has no properties");
+      }
+      if (t[1] == "tristrips") {
+        // Found by fuzz_mesh: assimp 5.2.5 writes every triangle of a strip into the same
+        // face (PlyLoader::LoadFace), keeping the last and leaking the others — a wrong mesh
+        // without an error (fixed upstream after 5.2.5, assimp commit 929bff183).
+        refuse(
+            "triangle strips (element tristrips) are not read: assimp 5.2 keeps one "
+            "triangle of each strip; write the triangles as faces");
       }
       PlyElement e;
       e.name = t[1];
