@@ -225,6 +225,14 @@ TEST(MeshPrecheck, APlyListLongerThanItsDataIsRefused) {
       "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 2 3\n";
   expect_has(memory_error(strip, "ply"),
              "PLY line 7: triangle strips (element tristrips) are not read");
+  // Found by fuzz_mesh (an abort, seed tests/fuzz/mesh/regress-ply-empty-faces.ply): a face
+  // of no vertices fails an assertion in assimp 5.2's triangulation, which ends the process.
+  std::string empty = "ply\nformat binary_little_endian 1.0\n" + head;
+  empty += std::string(36, '\0') + std::string(4, '\0');
+  expect_has(memory_error(empty, "ply"),
+             "PLY element 'face' 0 has 0 vertex indices; a face needs at least 3");
+  expect_has(memory_error(ascii + "2 0 1\n", "ply"),
+             "PLY line 13: element 'face' 0 has 2 vertex indices");
   // A header sagmill does not read fully is refused rather than guessed.
   expect_has(
       memory_error("ply\nformat ascii 1.0\nelement vertex 1\nfrobnicate\nend_header\n", "ply"),

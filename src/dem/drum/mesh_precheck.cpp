@@ -635,8 +635,14 @@ MeshInputSurvey check_ply(Reader& r, u64 bytes, const MeshImportOptions& o,
   // The body: every list count against the data there is (assimp 5.2 allocates a list
   // of the count it reads before reading it), and the triangles the faces make.
   u64 triangles = 0;
-  auto add_face = [&](u64 k) {
-    if (k >= 3) triangles += k - 2;
+  auto add_face = [&](u64 k, const std::string& where) {
+    if (k < 3) {
+      // Found by fuzz_mesh: an empty face makes assimp 5.2's TriangulateProcess fail its
+      // assertion (numOut != mNumFaces) and abort the process; a drum has none of 1 or 2.
+      throw InputError(src + ": PLY " + where + " has " + str(k) +
+                       " vertex indices; a face needs at least 3");
+    }
+    triangles += k - 2;
     check_triangles(triangles, "the PLY's faces make at least", o, src);
   };
   if (binary) {
@@ -671,7 +677,7 @@ MeshInputSurvey check_ply(Reader& r, u64 bytes, const MeshImportOptions& o,
                                " has a list of " + str(k) + " values, more than the " +
                                str(r.remaining()) + " bytes left hold");
             }
-            if (e.faces() && p.vertex_indices) add_face(k);
+            if (e.faces() && p.vertex_indices) add_face(k, "element 'face' " + str(i));
             size *= k;
           }
           if (!r.skip(size)) {
@@ -706,7 +712,9 @@ MeshInputSurvey check_ply(Reader& r, u64 bytes, const MeshImportOptions& o,
               bad("a list of " + str(k) + " values, but the line has " + str(t.size() - at) +
                   " more");
             }
-            if (e.faces() && p.vertex_indices) add_face(k);
+            if (e.faces() && p.vertex_indices) {
+              add_face(k, "line " + str(lineno) + ": element 'face' " + str(i));
+            }
           }
           for (u64 j = 0; j < k; ++j, ++at) {
             long long v = 0;
