@@ -233,6 +233,11 @@ TEST(MeshPrecheck, APlyListLongerThanItsDataIsRefused) {
              "PLY element 'face' 0 has 0 vertex indices; a face needs at least 3");
   expect_has(memory_error(ascii + "2 0 1\n", "ply"),
              "PLY line 13: element 'face' 0 has 2 vertex indices");
+  // A vertex index out of range is refused by assimp's ValidateDataStructure, which runs
+  // before the steps that would read past the vertices.
+  const std::string out_of_range = memory_error(ascii + "3 0 1 9\n", "ply");
+  expect_has(out_of_range, "buffer: cannot read as a mesh (assimp: ");
+  expect_has(out_of_range, "out of range");
   // A header sagmill does not read fully is refused rather than guessed.
   expect_has(
       memory_error("ply\nformat ascii 1.0\nelement vertex 1\nfrobnicate\nend_header\n", "ply"),

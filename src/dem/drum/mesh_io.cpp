@@ -133,8 +133,8 @@ class NoOtherFiles : public Assimp::IOSystem {
   void Close(Assimp::IOStream*) override {}
 };
 
-// assimp's meshes as one triangle list (points and lines dropped); stops once over the
-// limit, which the caller reports.
+// assimp's meshes as one triangle list (points and lines dropped); refused as soon as it
+// is over the limit.
 TriangleMesh triangles_of(const aiScene& scene, const MeshLimits& limits, const std::string& src) {
   std::vector<Vec3> verts;
   std::vector<TriangleMesh::Triangle> tris;
