@@ -153,8 +153,13 @@ TEST(MeshPrecheck, AnObjPolygonCountsItsTrianglesAsAssimpMakesThem) {
   o.limits.max_triangles = 3;
   expect_has(memory_error(hexagon, "obj", o), "make 4 triangles, more than the limit of 3");
   // assimp's face parser steps by the digits of each value: "0001" is four vertices.
-  EXPECT_EQ(precheck_mesh_input("f 0001 2 3\n", MeshInputFormat::obj, {}, "q").triangles, 4u);
-  EXPECT_EQ(precheck_mesh_input("f 1/1/1 2/2/2 3/3/3\n", MeshInputFormat::obj, {}, "q").triangles,
+  EXPECT_EQ(
+      precheck_mesh_input("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0001 2 3\n", MeshInputFormat::obj, {}, "q")
+          .triangles,
+      4u);
+  EXPECT_EQ(precheck_mesh_input("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1 2/2/2 3/3/3\n",
+                                MeshInputFormat::obj, {}, "q")
+                .triangles,
             1u);
   // Vertices beyond 3 per allowed triangle.
   o.limits.max_triangles = 1;
@@ -251,6 +256,17 @@ TEST(MeshPrecheck, TextShapesAssimpMisreadsAreRefused) {
   expect_has(memory_error(std::string("v 0 0 0\n\0f 1 1 1\n", 17), "obj"), "NUL byte");
   expect_has(memory_error(std::string(kTetObj) + "f 1 x 3\n", "obj"),
              "OBJ line 9: a face index that is 0 or not a number");
+  // Found by fuzz_mesh against an instrumented assimp (a leak, seed
+  // tests/fuzz/mesh/regress-obj-index-out-of-range.obj): assimp 5.2 throws on a vertex index
+  // out of range after it built the meshes before it, and leaks them.
+  expect_has(memory_error(std::string(kTetObj) + "o b\nf 1 2 9\n", "obj"),
+             "buffer: the OBJ's faces refer to vertex 9, but it has 4 vertices");
+  expect_has(memory_error(std::string(kTetObj) + "f 1 2 -5\n", "obj"),
+             "OBJ line 9 refers to vertex -5 (counted back), but only 4 vertices come before it");
+  expect_has(memory_error(std::string(kTetObj) + "v 1 2\n", "obj"),
+             "OBJ line 9: a vertex is 'v x y z'");
+  expect_has(memory_error(std::string(kTetObj) + "v .5 1 2\n", "obj"),
+             "OBJ line 9: a vertex is 'v x y z'");
   expect_has(memory_error(std::string(kTetObj) + "f 1 2 3000000000\n", "obj"),
              "OBJ line 9: a face index beyond 2^31");
   expect_has(memory_error("  solid x\nfacet normal 0 0 1\n", "stl"), "blanks before 'solid'");

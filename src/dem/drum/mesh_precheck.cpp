@@ -215,9 +215,13 @@ MeshInputSurvey check_stl(Reader& r, u64 bytes, const MeshImportOptions& o,
   auto blank = [](int c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
   // An error in the grammar; a file of 84 bytes or more may be a binary STL whose header
   // starts with "solid" (some exporters write one) and whose count is wrong.
+  const bool binary_bytes = n == 84 && std::any_of(head.begin(), head.end(), [](char ch) {
+                              const auto u = static_cast<unsigned char>(ch);
+                              return (u < 0x20 && u != '\t' && u != '\r' && u != '\n') || u >= 0x7f;
+                            });
   auto fail = [&](const std::string& what) {
     std::string m = src + ": ASCII STL line " + str(lineno) + ": " + what;
-    if (n == 84) {
+    if (binary_bytes) {
       m += "; as a binary STL (whose header may start with 'solid' too) its header says " +
            str(count) + " triangles, which take " + str(84 + 50 * u64{count}) +
            " bytes, but the file has " + str(bytes) + " bytes";
@@ -296,6 +300,8 @@ MeshInputSurvey check_stl(Reader& r, u64 bytes, const MeshImportOptions& o,
 
 // --- OBJ ---
 
+std::vector<std::string> split_blanks(const std::string& line);
+
 bool obj_blank(char c) {
   return c == ' ' || c == '\t';
 }
@@ -303,7 +309,11 @@ bool obj_blank(char c) {
 // The vertices assimp 5.2's ObjFileParser::getFace stores for a face line: its loop steps
 // through the line by the digit count of each atoi() value, so that "0001" yields four
 // vertices and "1-2" two; emulated exactly (the counts bound the triangles).
-u64 obj_face_vertices(const std::string& line, u64 lineno, const std::string& src) {
+// Also checks each vertex index against the vertices ('v' lines) there are: assimp 5.2's
+// ObjFileImporter throws on one out of range after it has built the meshes before it,
+// which it then leaks (found by fuzz_mesh); `max_index` gets the largest 1-based index.
+u64 obj_face_vertices(const std::string& line, u64 lineno, const std::string& src,
+                      u64 vertices_so_far, u64& max_index) {
   const std::size_t n = line.size();
   std::size_t i = 0;
   while (i < n && !obj_blank(line[i]))
@@ -345,17 +355,34 @@ u64 obj_face_vertices(const std::string& line, u64 lineno, const std::string& sr
       if (ival < 0) ++step;
       for (int t = ival / 10; t != 0; t /= 10)
         ++step;
-      if (ipos == 0) ++k;
+      if (ipos == 0) {
+        ++k;
+        if (ival > 0) {
+          max_index = std::max<u64>(max_index, static_cast<u64>(ival));
+        } else if (static_cast<long long>(vertices_so_far) + ival < 0) {
+          throw InputError(src + ": OBJ line " + str(lineno) + " refers to vertex " +
+                           std::to_string(ival) + " (counted back), but only " +
+                           str(vertices_so_far) + " vertices come before it");
+        }
+      }
     }
     i += step;
   }
   return k;
 }
 
+// A number as an OBJ vertex line holds it: assimp 5.2 counts a vertex's components by
+// their first character (a digit or sign), so ".5" would not count.
+bool obj_real(const std::string& t) {
+  return !t.empty() &&
+         (std::isdigit(static_cast<unsigned char>(t[0])) || t[0] == '-' || t[0] == '+') &&
+         ply_real(t);
+}
+
 MeshInputSurvey check_obj(Reader& r, u64 bytes, const MeshImportOptions& o,
                           const std::string& src) {
   check_text_size(bytes, "OBJ", o, src);
-  u64 vertices = 0, triangles = 0, parts = 0, lineno = 1;
+  u64 vertices = 0, triangles = 0, parts = 0, lineno = 1, max_index = 0;
   std::string line;
   auto process = [&] {
     if (!line.empty() && (line[0] == 'o' || line[0] == 'g' || line[0] == 'u' || line[0] == 'm') &&
@@ -365,10 +392,19 @@ MeshInputSurvey check_obj(Reader& r, u64 bytes, const MeshImportOptions& o,
                        "; assimp makes an object or mesh of each): merge the parts");
     }
     if (line.size() >= 2 && line[0] == 'v' && obj_blank(line[1])) {
+      // Exactly what assimp stores as a vertex (3, 4 or 6 numbers), so that the count is
+      // its count; it drops other 'v' lines silently.
+      const auto t = split_blanks(line);
+      const bool numbers = std::all_of(t.begin() + 1, t.end(), obj_real);
+      if (!numbers || (t.size() != 4 && t.size() != 5 && t.size() != 7)) {
+        throw InputError(src + ": OBJ line " + str(lineno) +
+                         ": a vertex is 'v x y z' (or x y z w, or x y z r g b) in decimal "
+                         "numbers");
+      }
       check_vertices(++vertices, "the OBJ has, by line " + str(lineno) + ",", o, src);
-    } else if (!line.empty() && line[0] == 'f') {
-      const u64 k = obj_face_vertices(line, lineno, src);
-      if (k >= 3) triangles += k - 2;  // a polygon of k vertices makes k − 2 triangles
+    } else if (!line.empty() && (line[0] == 'f' || line[0] == 'l' || line[0] == 'p')) {
+      const u64 k = obj_face_vertices(line, lineno, src, vertices, max_index);
+      if (line[0] == 'f' && k >= 3) triangles += k - 2;  // a k-gon makes k − 2 triangles
       check_triangles(triangles, "the OBJ's face lines up to line " + str(lineno) + " make", o,
                       src);
     }
@@ -396,6 +432,10 @@ MeshInputSurvey check_obj(Reader& r, u64 bytes, const MeshImportOptions& o,
     }
   }
   process();
+  if (max_index > vertices) {
+    throw InputError(src + ": the OBJ's faces refer to vertex " + str(max_index) + ", but it has " +
+                     str(vertices) + " vertices");
+  }
   return {MeshInputFormat::obj, "OBJ", bytes, triangles, vertices};
 }
 
