@@ -5,8 +5,8 @@
 // refused at the cost of reading it, never at the cost of the mesh it claims to hold.
 //
 // Only STL, OBJ and PLY are accepted: their triangle counts can be bounded this way (the
-// binary STL header, the PLY header and body, the OBJ face lines, the ASCII STL vertex
-// lines). Other formats assimp knows are refused: their size says little about what they
+// binary STL header, the PLY header and body, the OBJ face lines, the ASCII STL facets).
+// Other formats assimp knows are refused: their size says little about what they
 // unpack to (compressed containers) and their readers are a larger attack surface.
 // docs/security.md lists the rules and why each is there.
 #include <cstdint>
