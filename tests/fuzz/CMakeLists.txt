@@ -27,3 +27,4 @@ sagmill_add_fuzzer(fuzz_config config DEPS sagmill::io sagmill::analytic sagmill
 sagmill_add_fuzzer(fuzz_csv csv DEPS sagmill::io sagmill::rsm)
 sagmill_add_fuzzer(fuzz_model model DEPS sagmill::io sagmill::rsm)
 sagmill_add_fuzzer(fuzz_checkpoint checkpoint DEPS sagmill::io sagmill::dem)
+sagmill_add_fuzzer(fuzz_mesh mesh DEPS sagmill::dem)
