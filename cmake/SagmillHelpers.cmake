@@ -18,6 +18,9 @@ function(sagmill_add_module name)
   target_link_libraries(${target}
     PUBLIC ${ARG_PUBLIC_DEPS}
     PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:sagmill_build_flags>)
+  if(SAGMILL_CONSUMER_LINK_OPTIONS)
+    target_link_options(${target} INTERFACE ${SAGMILL_CONSUMER_LINK_OPTIONS})
+  endif()
   install(TARGETS ${target} EXPORT sagmillTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

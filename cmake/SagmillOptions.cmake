@@ -30,6 +30,9 @@ if(SAGMILL_SANITIZE)
   endif()
   target_compile_options(sagmill_build_flags INTERFACE ${_san} -fno-omit-frame-pointer -g)
   target_link_options(sagmill_build_flags INTERFACE ${_san})
+  # An instrumented library needs the sanitizer runtime in whatever links it, including an
+  # outside project using the installed package (sagmill_add_module exports these).
+  set(SAGMILL_CONSUMER_LINK_OPTIONS ${_san})
 endif()
 if(SAGMILL_FUZZ)
   # Every sagmill target instrumented for libFuzzer's coverage, with ASan and UBSan; the fuzz
@@ -46,5 +49,6 @@ if(SAGMILL_FUZZ)
   target_compile_options(sagmill_build_flags INTERFACE -fsanitize=fuzzer-no-link ${_fuzz_san}
                          -fno-omit-frame-pointer -g)
   target_link_options(sagmill_build_flags INTERFACE ${_fuzz_san})
+  set(SAGMILL_CONSUMER_LINK_OPTIONS ${_fuzz_san})
 endif()
 install(TARGETS sagmill_build_flags EXPORT sagmillTargets)
