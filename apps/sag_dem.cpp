@@ -164,6 +164,16 @@ struct LoopState {
   std::uint64_t sessions = 1;
 };
 
+/// Where this session's rotation time went (summary.json "timings.profile"): the engine's
+/// passes, the sampling between them (probes, impacts, steady-state detector), VTK frames and
+/// checkpoints. Wall-clock seconds of this session only; not checkpointed.
+struct SessionProfile {
+  dem::PhaseTimes engine_at_start;
+  double advance_s = 0.0;  ///< advance_sample: the engine's steps and the sampling
+  double vtk_s = 0.0;
+  double checkpoint_s = 0.0;
+};
+
 // The front end over dem::MillRun: VTK frames, checkpoints, signals, progress and the
 // output files. Constructing it builds the mill (which checks the set-up as a whole), so that
 // an error found there comes before the output folder is made.
@@ -247,6 +257,8 @@ class Run {
     const double dt = sim.time_step();
     const auto session_start = Clock::now();
     const std::uint64_t step0 = sim.step_count();
+    profile_ = SessionProfile{};
+    profile_.engine_at_start = sim.phase_times();
     for (;;) {
       if (g_signal != 0) {
         state_.rotate_wall_s += seconds_since(session_start);
@@ -262,10 +274,14 @@ class Run {
                      (out_ / kCheckpointName).string().c_str());
         return sagmill::app::kInterrupted;
       }
+      auto lap = Clock::now();
       const bool done = run_->advance_sample();
+      profile_.advance_s += seconds_since(lap);
       const double t = run_->time_s();
       if (s_.output.vtk && s_.output.vtk_interval_s > 0.0 && t >= state_.next_vtk_s - 0.5 * dt) {
+        lap = Clock::now();
         write_vtk(state_.vtk_frames++);
+        profile_.vtk_s += seconds_since(lap);
         while (state_.next_vtk_s <= t + 0.5 * dt)
           state_.next_vtk_s += s_.output.vtk_interval_s;
       }
@@ -277,7 +293,9 @@ class Run {
         const auto steps = state_.rotate_steps;
         state_.rotate_wall_s += seconds_since(session_start);
         state_.rotate_steps += sim.step_count() - step0;
+        lap = Clock::now();
         write_checkpoint();
+        profile_.checkpoint_s += seconds_since(lap);
         state_.rotate_wall_s = wall;
         state_.rotate_steps = steps;
       }
@@ -474,7 +492,8 @@ class Run {
           {"rotate_steps", state_.rotate_steps},
           {"steps_per_s", total_rotate > 0 ? state_.rotate_steps / total_rotate : 0.0},
           {"sessions", state_.sessions},
-          {"threads", threads}}},
+          {"threads", threads},
+          {"profile", profile_json()}}},
     };
     if (fr.slice) {
       // Extensive figures scaled to the full drum (length ratio): estimates, not measured.
@@ -593,6 +612,26 @@ class Run {
                 j["timings"]["fill_wall_s"].get<double>(), j["timings"]["threads"].get<int>());
   }
 
+  // This session's profile: the engine's passes since the loop began, then what the loop
+  // did around them.
+  nlohmann::json profile_json() const {
+    const dem::PhaseTimes& now = mill().simulation().phase_times();
+    const dem::PhaseTimes& t0 = profile_.engine_at_start;
+    const double engine = now.total_s() - t0.total_s();
+    return {
+        {"note", "wall-clock seconds of this session's rotation, by pass (docs/performance.md)"},
+        {"engine_kick_drift_s", now.kick_drift_s - t0.kick_drift_s},
+        {"engine_rebuild_s", now.rebuild_s - t0.rebuild_s},
+        {"engine_pair_s", now.pair_s - t0.pair_s},
+        {"engine_wall_s", now.wall_s - t0.wall_s},
+        {"engine_bookkeeping_s", now.bookkeeping_s - t0.bookkeeping_s},
+        {"engine_hook_s", now.hook_s - t0.hook_s},
+        {"engine_s", engine},
+        {"sampling_s", profile_.advance_s - engine},
+        {"vtk_s", profile_.vtk_s},
+        {"checkpoint_s", profile_.checkpoint_s}};
+  }
+
   Setup s_;
   fs::path out_;
   bool progress_;
@@ -602,6 +641,7 @@ class Run {
   bool printed_ = false;
   Clock::time_point last_print_;
   LoopState state_;
+  SessionProfile profile_;
 };
 
 void catch_signals() {

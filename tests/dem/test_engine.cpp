@@ -410,6 +410,36 @@ TEST(Walls, RotatingDrumDrawsPower) {
   EXPECT_GT(sim.wall_load(0).contacts, 0u);
 }
 
+// The per-pass timings add up to no more than the time the steps took (a pass booked twice,
+// or bookkeeping gone negative, breaks this), and the passes that ran show time.
+TEST(PhaseTimes, PassesAddUpToTheTimeTheStepsTook) {
+  SimulationSettings s;
+  Simulation sim(s, table1(pair(0.5, 0.5, 0.05)));
+  const auto motion = std::make_shared<DrumMotion>();
+  sim.add_wall(std::make_unique<CylinderWall>(0.5, kLiner, motion, -0.05, 0.05));
+  for (int k = 0; k < 8; ++k) {
+    const double a = -M_PI / 2 + (k - 3.5) * 0.2;
+    sim.add_particle({{0.45 * std::cos(a), 0.45 * std::sin(a), 0}, {}, {}, 0.0375, kOre});
+  }
+  sim.set_pre_force_hook([&](Simulation&, double) { motion->set_speed(3.0); });
+  sim.initialize();
+  const PhaseTimes before = sim.phase_times();
+  const double t0 = omp_get_wtime();
+  sim.step(2000);
+  const double elapsed = omp_get_wtime() - t0;
+  const PhaseTimes& pt = sim.phase_times();
+  for (const double v :
+       {pt.kick_drift_s, pt.rebuild_s, pt.pair_s, pt.wall_s, pt.bookkeeping_s, pt.hook_s}) {
+    EXPECT_TRUE(std::isfinite(v));
+    EXPECT_GE(v, 0.0);
+  }
+  EXPECT_GT(pt.pair_s - before.pair_s, 0.0);
+  EXPECT_GT(pt.wall_s - before.wall_s, 0.0);
+  EXPECT_GT(pt.hook_s, 0.0);
+  EXPECT_LE(pt.total_s() - before.total_s(), elapsed);
+  EXPECT_GT(pt.total_s() - before.total_s(), 0.5 * elapsed);
+}
+
 // Rolling resistance resists the sphere's spin relative to the wall: a sphere turning
 // rigidly with the drum (no slip, same angular velocity) feels none, however fast the drum
 // turns; spinning at rest inside a still drum it feels mu_r R F_n against its spin.

@@ -175,6 +175,16 @@ TEST(SagDem, SummaryCarriesProvenanceAndEveryProbe) {
   EXPECT_EQ(j["generator"]["config_hash"].get<std::string>().rfind("fnv1a64:", 0), 0u);
   EXPECT_TRUE(j["generator"].contains("version"));
   EXPECT_GE(j["timings"]["threads"].get<int>(), 1);
+  // Where the rotation's time went: the engine's passes and the loop around them, within
+  // the rotation's wall time (two clocks: a millisecond of slack).
+  const auto& prof = j["timings"]["profile"];
+  const double engine = prof["engine_s"].get<double>();
+  EXPECT_GT(engine, 0.0);
+  EXPECT_GT(prof["engine_pair_s"].get<double>(), 0.0);
+  EXPECT_GE(prof["sampling_s"].get<double>(), -1e-3);
+  EXPECT_LE(engine + prof["sampling_s"].get<double>() + prof["vtk_s"].get<double>() +
+                prof["checkpoint_s"].get<double>(),
+            j["timings"]["rotate_wall_s"].get<double>() + 1e-3);
   const auto& p = j["probes"];
   for (const char* k : {"power_kw", "torque_kn_m", "kinetic_energy_j", "contacts",
                         "free_flight_fraction", "carried_over_fraction", "com_angle_deg",

@@ -121,6 +121,9 @@ std::size_t Simulation::wall_contact_count() const {
 std::size_t Simulation::neighbor_rebuilds() const {
   return impl_->rebuilds_;
 }
+const PhaseTimes& Simulation::phase_times() const {
+  return impl_->phase_times_;
+}
 std::size_t Simulation::reorders() const {
   return impl_->reorders_;
 }

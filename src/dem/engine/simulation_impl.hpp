@@ -128,6 +128,9 @@ struct Simulation::Impl {
   void wall_forces(std::size_t chunk, std::size_t i, double dt_history, Scratch& sc, Vec3& f,
                    Vec3& t);
   void finish_wall_entries();
+  /// The pair pass, its fault check and the gather, each timed into phase_times_.
+  template <RollingKind R>
+  void passes(double dt_history, double kick, bool drift, bool lazy);
 
   // --- faults (simulation_faults.cpp) ----------------------------------------------------
   void non_finite_fault(std::size_t chunk, std::size_t i, const Vec3& v, const Vec3& w);
@@ -194,6 +197,7 @@ struct Simulation::Impl {
   std::size_t pair_contacts_ = 0;
   std::size_t rebuilds_ = 0;
   std::size_t reorders_ = 0;
+  PhaseTimes phase_times_;
   int rebuilds_since_reorder_ = 0;
   std::uint64_t step_at_last_rebuild_ = 0;  // (memory policy of the list only)
   bool record_impacts_ = false;

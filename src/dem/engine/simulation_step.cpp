@@ -13,6 +13,15 @@ namespace sagmill::dem {
 
 using detail::chunk_count;
 
+namespace {
+// Adds the seconds since `t0` to `acc` and returns now (the start of the next pass).
+double lap(double& acc, double t0) {
+  const double now = omp_get_wtime();
+  acc += now - t0;
+  return now;
+}
+}  // namespace
+
 void Simulation::Impl::rebuild(bool reorder) {
   sync_soa();
   // Frequent rebuilds keep the list's build buffers instead of allocating them anew.
@@ -64,7 +73,9 @@ void Simulation::Impl::steps(std::uint64_t n) {
   const double half = 0.5 * dt_;
   const double limit2 = 0.25 * skin_ * skin_;
   bool drifted = false;
+  PhaseTimes& pt = phase_times_;
   for (std::uint64_t k = 0; k < n; ++k) {
+    double t0 = omp_get_wtime();
     double moved2 = 0.0;
     if (drifted) {
       // The previous step's force pass already kicked and drifted (one parallel region
@@ -92,9 +103,13 @@ void Simulation::Impl::steps(std::uint64_t n) {
       }
       moved2 = nl_.max_displacement2(p_);
     }
+    t0 = lap(pt.kick_drift_s, t0);
     time_ += dt_;
     ++step_;
-    if (hook_) hook_(self_, time_);
+    if (hook_) {
+      hook_(self_, time_);
+      t0 = lap(pt.hook_s, t0);
+    }
     bool wall_moved = false;
     for (auto& w : walls_) {
       w->set_time(time_);
@@ -104,12 +119,30 @@ void Simulation::Impl::steps(std::uint64_t n) {
       const bool reorder =
           settings_.reorder_every > 0 && rebuilds_since_reorder_ >= settings_.reorder_every;
       rebuild(reorder);
+      t0 = lap(pt.rebuild_s, t0);
     }
     // Second half: forces of the new state, kick; unless this is the last step, also the
     // next step's first kick and drift, so that step() always returns a synchronised state.
     drifted = k + 1 < n;
+    const double passes_before = pt.pair_s + pt.wall_s;
     compute_forces(dt_, half, drifted);
+    // compute_forces books its pair and gather passes; the rest of it is bookkeeping.
+    pt.bookkeeping_s += omp_get_wtime() - t0 - (pt.pair_s + pt.wall_s - passes_before);
   }
+}
+
+template <RollingKind R>
+void Simulation::Impl::passes(double dt_history, double kick, bool drift, bool lazy) {
+  PhaseTimes& pt = phase_times_;
+  const double t0 = omp_get_wtime();
+  pair_forces<R>(dt_history, kick, drift, lazy);
+  const double t1 = omp_get_wtime();
+  check_faults();
+  const double t2 = omp_get_wtime();
+  gather_forces<R>(dt_history, kick, drift, lazy);
+  const double t3 = omp_get_wtime();
+  pt.pair_s += t1 - t0;
+  pt.wall_s += t3 - t2;
 }
 
 void Simulation::Impl::compute_forces(double dt_history, double kick, bool drift) {
@@ -131,19 +164,13 @@ void Simulation::Impl::compute_forces(double dt_history, double kick, bool drift
     wall_material_[w] = walls_[w]->material();
   switch (model_.rolling()) {
     case RollingKind::none:
-      pair_forces<RollingKind::none>(dt_history, kick, drift, lazy);
-      check_faults();
-      gather_forces<RollingKind::none>(dt_history, kick, drift, lazy);
+      passes<RollingKind::none>(dt_history, kick, drift, lazy);
       break;
     case RollingKind::cdt:
-      pair_forces<RollingKind::cdt>(dt_history, kick, drift, lazy);
-      check_faults();
-      gather_forces<RollingKind::cdt>(dt_history, kick, drift, lazy);
+      passes<RollingKind::cdt>(dt_history, kick, drift, lazy);
       break;
     case RollingKind::epsd:
-      pair_forces<RollingKind::epsd>(dt_history, kick, drift, lazy);
-      check_faults();
-      gather_forces<RollingKind::epsd>(dt_history, kick, drift, lazy);
+      passes<RollingKind::epsd>(dt_history, kick, drift, lazy);
       break;
   }
   finish_wall_entries();

@@ -16,6 +16,7 @@
 #include "sagmill/dem/engine/parallel_threshold.hpp"
 #include "sagmill/dem/engine/particles.hpp"
 #include "sagmill/dem/engine/periodic_z.hpp"
+#include "sagmill/dem/engine/phase_times.hpp"
 #include "sagmill/dem/engine/state_bounds.hpp"
 #include "sagmill/dem/engine/wall.hpp"
 #include "sagmill/dem/vec3.hpp"
@@ -153,6 +154,8 @@ class Simulation {
   std::size_t contact_count() const { return pair_contact_count() + wall_contact_count(); }
   std::size_t neighbor_rebuilds() const;
   std::size_t reorders() const;
+  /// Wall-clock seconds per pass of the steps so far (timings, not results).
+  const PhaseTimes& phase_times() const;
   /// The broad phase (sagmill/dem/engine/neighbor_list.hpp).
   const NeighborList& neighbor_list() const;
   /// Heap bytes of the particle arrays, neighbour list and wall history.
