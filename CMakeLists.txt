@@ -41,6 +41,9 @@ add_library(sagmill::sagmill ALIAS sagmill_all)
 install(TARGETS sagmill_all EXPORT sagmillTargets)
 
 add_subdirectory(apps)
+if(SAGMILL_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(SAGMILL_BUILD_TESTS)
   enable_testing()

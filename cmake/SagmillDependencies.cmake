@@ -40,3 +40,26 @@ target_link_libraries(sagmill_sundials INTERFACE
   SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 install(TARGETS sagmill_sundials EXPORT sagmillTargets)
+
+# The Python module (python/, docs/python.md): on by default when pybind11 is found. Debian's
+# /usr/bin/python3 is the interpreter with Debian's python3-dev, python3-numpy and pybind11
+# (a python3 earlier in PATH, e.g. pyenv's, has none of them), unless Python_EXECUTABLE says.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3.9 QUIET COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(pybind11_FOUND)
+  set(_sagmill_python_default ON)
+else()
+  set(_sagmill_python_default OFF)
+endif()
+option(SAGMILL_WITH_PYTHON "Build the sagmill Python module (needs pybind11-dev, python3-dev)"
+       ${_sagmill_python_default})
+if(SAGMILL_WITH_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR
+    "SAGMILL_WITH_PYTHON=ON needs pybind11 and Python's headers. On Debian 12: apt-get install "
+    "pybind11-dev python3-dev python3-numpy (or run scripts/install-deps.sh)")
+endif()

@@ -10,7 +10,7 @@ packages=(
   libeigen3-dev libbullet-dev libsundials-dev libnlopt-dev libnlopt-cxx-dev libassimp-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libboost-math-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-dev python3-pytest pybind11-dev
   libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev libomp-14-dev
 )
