@@ -166,7 +166,7 @@ class Run {
   /// non-zero signal number stops it there (checkpoint, partial summary, kInterrupted).
   struct Hooks {
     std::function<int()> signal;             ///< empty: never stops
-    std::function<void(double t_s)> sample;  ///< after each sample (and its frame, checkpoint)
+    std::function<void(double t_s)> sample;  ///< after each sample (and its VTK frame)
     std::function<void()> loop_ended;        ///< the last sample is done; outputs come next
     bool echo = true;                        ///< print the summary on stdout
   };
@@ -280,6 +280,7 @@ class Run {
         while (state_.next_vtk_s <= t + 0.5 * dt)
           state_.next_vtk_s += s_.output.vtk_interval_s;
       }
+      if (hooks_.sample) hooks_.sample(t);
       if (done) break;
       if (s_.output.checkpoint_interval_s > 0.0 && t >= state_.next_checkpoint_s - 0.5 * dt) {
         while (state_.next_checkpoint_s <= t + 0.5 * dt)
@@ -293,7 +294,6 @@ class Run {
         state_.rotate_steps = steps;
       }
       progress(t, sim.step_count() - step0, seconds_since(session_start));
-      if (hooks_.sample) hooks_.sample(t);
     }
     if (hooks_.loop_ended) hooks_.loop_ended();
     state_.rotate_wall_s += seconds_since(session_start);

@@ -13,7 +13,7 @@ set_target_properties(sagmill_app_common PROPERTIES POSITION_INDEPENDENT_CODE ON
 
 # NO_EXTRAS: no LTO re-optimising the library inside the module (the apps link it plain).
 pybind11_add_module(_sagmill MODULE NO_EXTRAS
-  src/module.cpp src/theory.cpp src/dem.cpp src/rsm.cpp src/control.cpp src/convert.cpp)
+  src/module.cpp src/theory.cpp src/dem.cpp src/rsm.cpp src/control.cpp src/sweep.cpp src/convert.cpp)
 target_include_directories(_sagmill PRIVATE "${PROJECT_SOURCE_DIR}/apps" src)
 target_link_libraries(_sagmill PRIVATE sagmill::sagmill sagmill_app_common OpenMP::OpenMP_CXX
                       sagmill_build_flags)

@@ -10,6 +10,10 @@ from ._sagmill import (
     predict as predict,
     provenance as provenance,
     set_threads as set_threads,
+    sweep_plan as sweep_plan,
+    sweep_run as sweep_run,
+    sweep_status as sweep_status,
+    sweep_tables as sweep_tables,
     theory as theory,
 )
 

@@ -153,3 +153,23 @@ def control(
     max_trace_rows: int = 0,
 ) -> list[dict[str, Any]]:
     """A control scenario (sag_control run): per controller its metrics and numpy traces."""
+
+def sweep_plan(config: _Path, strategy: str = "") -> dict[str, Any]:
+    """A sweep's cases (sag_sweep plan): key, size_mm, number, seed; speeds_rad_s."""
+
+def sweep_run(
+    config: _Path,
+    out: str,
+    strategy: str = "",
+    jobs: int = 1,
+    threads: int | None = None,
+    on_case: Callable[[str, str, int, int], object] | None = None,
+    pandas: bool = False,
+) -> dict[str, Any]:
+    """Runs a sweep in-process on `jobs` threads into sag_sweep's output folder."""
+
+def sweep_status(dir: str) -> dict[str, Any]:
+    """sag_sweep status --json of a sweep folder."""
+
+def sweep_tables(dir: str, pandas: bool = False) -> dict[str, Any]:
+    """optimal_speeds and nz_curves as dicts of numpy columns (or DataFrames)."""

@@ -8,5 +8,6 @@ void init_theory(pybind11::module_& m);
 void init_dem(pybind11::module_& m);
 void init_rsm(pybind11::module_& m);
 void init_control(pybind11::module_& m);
+void init_sweep(pybind11::module_& m);
 
 }  // namespace sagmill::python

@@ -50,4 +50,5 @@ PYBIND11_MODULE(_sagmill, m) {
   sagmill::python::init_dem(m);
   sagmill::python::init_rsm(m);
   sagmill::python::init_control(m);
+  sagmill::python::init_sweep(m);
 }

@@ -5,7 +5,7 @@ set(_env
   "SAGMILL_BIN_DIR=${PROJECT_BINARY_DIR}/apps"
   "SAGMILL_DATA_DIR=${PROJECT_SOURCE_DIR}/data"
   "SAGMILL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-foreach(t theory:unit fit:unit dem:integration control:integration)
+foreach(t theory:unit fit:unit dem:integration control:integration sweep:integration)
   string(REPLACE ":" ";" _t "${t}")
   list(GET _t 0 name)
   list(GET _t 1 label)

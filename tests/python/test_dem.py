@@ -106,19 +106,41 @@ def test_the_particle_arrays_are_views_that_keep_the_run_alive(py_run, tmp_path)
     for k in p:
         np.testing.assert_array_equal(p[k], c[k])
     # The final state is the one the run wrote (snapshot.csv, x, y, z to 17 digits).
-    snap = np.loadtxt(out / "snapshot.csv", delimiter=",", comments="#", skiprows=1, ndmin=2)
-    np.testing.assert_allclose(snap[:, 0], c["x_m"], rtol=1e-15, atol=1e-15)
+    lines = [ln for ln in (out / "snapshot.csv").read_text().splitlines()
+             if not ln.startswith("#")]
+    snap = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    np.testing.assert_array_equal(snap[:, 0], c["x_m"])
 
 
-def test_run_refuses_to_move_memory_under_a_live_view(small_drum, tmp_path):
-    m = sagmill.Mill(small_drum, out=str(tmp_path / "v"), max_time_s=0.1, average_s=0.05)
+def test_the_callback_sees_every_sample(small_drum, tmp_path):
+    times = []
+    m = sagmill.Mill(small_drum, out=str(tmp_path / "cb"), max_time_s=0.2, average_s=0.1)
+    m.run(callback=times.append, threads=1)
+    assert len(times) >= 20 and times == sorted(times)
+    assert times[-1] == m.time_s  # the last sample too
+
+
+def test_a_callback_exception_stops_the_run_and_views_block_the_next_run(small_drum, tmp_path):
+    class Stop(Exception):
+        pass
+
+    def stop(t_s):
+        if t_s > 0.05:
+            raise Stop()
+
+    m = sagmill.Mill(small_drum, out=str(tmp_path / "cb2"), max_time_s=0.2, average_s=0.1)
+    with pytest.raises(Stop):
+        m.run(callback=stop, threads=1)
+    assert m.interrupted and Path(m.checkpoint_path).exists()
+    assert 0.05 < m.time_s < 0.2
+    # The engine moves its arrays as it runs: not while a view of them is alive.
     view = m.particles()
     with pytest.raises(RuntimeError, match="views"):
         m.run()
     del view
     gc.collect()
-    s = m.run(threads=1)
-    assert s["simulation"]["rotation_time_s"] >= 0.1 - 1e-9
+    s = m.run(threads=1)  # goes on in this process
+    assert m.finished and s["simulation"]["rotation_time_s"] >= 0.2 - 1e-9
     # A view holds the Mill (its base): with every other reference gone it still reads the
     # engine's memory.
     x = m.particles()["x_m"]
@@ -127,26 +149,6 @@ def test_run_refuses_to_move_memory_under_a_live_view(small_drum, tmp_path):
     del m
     gc.collect()
     np.testing.assert_array_equal(x, expected)
-
-
-def test_the_callback_sees_every_sample_and_can_stop_the_run(small_drum, tmp_path):
-    times = []
-    m = sagmill.Mill(small_drum, out=str(tmp_path / "cb"), max_time_s=0.2, average_s=0.1)
-    m.run(callback=times.append, threads=1)
-    assert len(times) >= 19 and times == sorted(times)
-    assert times[-1] == pytest.approx(m.time_s)
-
-    class Stop(Exception):
-        pass
-
-    def stop(t_s):
-        if t_s > 0.05:
-            raise Stop()
-
-    m2 = sagmill.Mill(small_drum, out=str(tmp_path / "cb2"), max_time_s=0.2, average_s=0.1)
-    with pytest.raises(Stop):
-        m2.run(callback=stop, threads=1)
-    assert m2.interrupted and Path(m2.checkpoint_path).exists()
 
 
 CHILD = textwrap.dedent("""

@@ -37,9 +37,15 @@ def test_fit_equals_sag_fit_bit_for_bit(app_model):
 def test_a_dict_of_columns_is_the_same_fit(app_model):
     with open(DATA) as fh:
         rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
-    data = {k: [r[k] if k == "status" else float(r[k]) for r in rows] for k in rows[0]}
+    # Numbers as floats; the status column and the empty cells of failed runs as text.
+    cols = FACTORS + ["v_op_rad_s", "status"]
+    data = {k: [float(r[k]) if k != "status" and r[k] != "" else r[k] for r in rows]
+            for k in cols}
     f = sagmill.fit(data, FACTORS, "v_op_rad_s")
-    assert strip(f.model) == strip(read_json(app_model))
+    assert f.model["source"] == "<dict>"
+    expected = strip(read_json(app_model))
+    expected["source"] = "<dict>"
+    assert strip(f.model) == expected
 
 
 def test_anova_and_canonical_are_data():
