@@ -7,7 +7,7 @@ plot of the optimal speed V_op over (size, number), and a drive's control respon
 Everything is computed by the C++ library (the same code as sag_sweep, sag_fit and
 sag_control); this script only chooses the inputs and draws. The sweep is a toy: a Φ1 m
 drum of the shipped data/sag_dem/small-drum.toml with 3 sizes x 3 numbers of ore, a short
-ladder of 4 speeds, so that it runs in a minute or two on 2 cores. Its V_op is of that toy
+ladder of 6 speeds, so that it runs in a minute or two on 2 cores. Its V_op is of that toy
 drum, not the paper's mill (docs/python.md; the paper-scale study is data/sweeps/paper.toml).
 """
 import os
@@ -50,13 +50,13 @@ values = [36.0, 40.0, 44.0]
 [sweep.numbers]
 values = [200, 250, 300]
 [sweep.speeds_rad_s]
-from = 2.9
-to = 3.8
-step = 0.3
+from = 1.9
+to = 3.9
+step = 0.4
 [ladder]
-spinup_s = 0.5
-transient_s = 0.2
-average_s = 0.3
+spinup_s = 1.0
+transient_s = 0.3
+average_s = 0.8
 """)
 plan = sagmill.sweep_plan(str(sweep_cfg))
 print(f"sweep: {len(plan['cases'])} cases x {len(plan['speeds_rad_s'])} speeds "
@@ -73,8 +73,13 @@ for s, n, w, e, st in zip(table["size_mm"], table["number"], table["optimal_spee
     print(f"  size {s:4.0f} mm, number {n:4.0f}: V_op = {w:.4f} ± {e:.4f} rad/s ({st})")
 
 # %% The response surface V_op(size, number), as sag_fit fits it
+# Only the cases whose NZ maximum lies inside the speed range (status "ok") are fitted, as
+# sag_fit does; a toy sweep this short may have too few of them for a quadratic.
 data = {k: list(table[k]) for k in ["size_mm", "number", "optimal_speed_rad_s", "status"]}
-fit = sagmill.fit(data, ["size_mm", "number"], "optimal_speed_rad_s", model="quadratic")
+ok = sum(s == "ok" for s in table["status"])
+order = "quadratic" if ok >= 7 else "2fi" if ok >= 5 else "linear"
+print(f"fit: {ok} ok cases -> {order} model")
+fit = sagmill.fit(data, ["size_mm", "number"], "optimal_speed_rad_s", model=order)
 st = fit.statistics
 print(f"fit: R^2 {st['r2']:.3f}, adj. R^2 {st['adj_r2']:.3f}; canonical: "
       f"{fit.canonical['nature']}; optimum {fit.optimum['predicted']:.4f} rad/s at "

@@ -18,15 +18,12 @@ PYBIND11_MODULE(_sagmill, m) {
       "carry their unit (omega_rad_s).";
   // Bad input (a config key, a value out of range, a foreign checkpoint) is the library's
   // InputError, whose message names the file, key, value and limit: a ValueError here.
-  static py::exception<sagmill::InputError> input_error(m, "InputError", PyExc_ValueError);
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const sagmill::InputError& e) {
-      PyErr_SetString(input_error.ptr(), e.what());
-    }
-  });
-  py::register_exception<sagmill::SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+  auto input_error = py::register_exception<sagmill::InputError>(m, "InputError", PyExc_ValueError);
+  auto simulation_error =
+      py::register_exception<sagmill::SimulationError>(m, "SimulationError", PyExc_RuntimeError);
+  // Shown as sagmill.InputError (the package's name for them) in tracebacks.
+  input_error.attr("__module__") = "sagmill";
+  simulation_error.attr("__module__") = "sagmill";
 
   m.attr("__version__") = sagmill::kVersion;
   m.def(

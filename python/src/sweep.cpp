@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -24,36 +25,59 @@ namespace ss = app::sweep_session;
 namespace sw = sagmill::sweep;
 namespace fs = std::filesystem;
 
-// A CSV table as columns: numbers as float64 arrays (an empty cell is NaN), any other
+// A CSV table as columns: integers (every cell digits, as the seeds) as int64 arrays (uint64
+// beyond its range), other numbers as float64 arrays (an empty cell is NaN), any other
 // column as a list of str; a pandas DataFrame of them when `frame` and pandas imports.
+py::object column(const io::CsvTable& t, std::size_t c) {
+  bool integer = true, negative = false, big = false;
+  for (const auto& row : t.rows) {
+    const std::string& cell = row[c];
+    const std::size_t digits = !cell.empty() && cell[0] == '-' ? 1 : 0;
+    if (cell.size() == digits ||
+        cell.find_first_not_of("0123456789", digits) != std::string::npos) {
+      integer = false;
+      break;
+    }
+    negative = negative || digits == 1;
+    big = big || (digits == 0 && std::strtoull(cell.c_str(), nullptr, 10) >
+                                     static_cast<unsigned long long>(INT64_MAX));
+  }
+  if (integer && !t.rows.empty() && !(negative && big)) {
+    if (big) {
+      std::vector<std::uint64_t> v;
+      for (const auto& row : t.rows)
+        v.push_back(std::strtoull(row[c].c_str(), nullptr, 10));
+      return adopt(std::move(v));
+    }
+    std::vector<std::int64_t> v;
+    for (const auto& row : t.rows)
+      v.push_back(std::strtoll(row[c].c_str(), nullptr, 10));
+    return adopt(std::move(v));
+  }
+  std::vector<double> v;
+  for (const auto& row : t.rows) {
+    const std::string& cell = row[c];
+    if (cell.empty()) {
+      v.push_back(std::nan(""));
+      continue;
+    }
+    char* end = nullptr;
+    const double x = std::strtod(cell.c_str(), &end);
+    if (end != cell.c_str() + cell.size()) {
+      py::list l;
+      for (const auto& r : t.rows)
+        l.append(r[c]);
+      return std::move(l);
+    }
+    v.push_back(x);
+  }
+  return adopt(std::move(v));
+}
+
 py::object columns(const io::CsvTable& t, bool frame) {
   py::dict d;
-  for (std::size_t c = 0; c < t.header.size(); ++c) {
-    std::vector<double> v;
-    bool numeric = true;
-    for (const auto& row : t.rows) {
-      const std::string& cell = row[c];
-      if (cell.empty()) {
-        v.push_back(std::nan(""));
-        continue;
-      }
-      char* end = nullptr;
-      const double x = std::strtod(cell.c_str(), &end);
-      if (end != cell.c_str() + cell.size()) {
-        numeric = false;
-        break;
-      }
-      v.push_back(x);
-    }
-    if (numeric) {
-      d[py::str(t.header[c])] = adopt(std::move(v));
-    } else {
-      py::list l;
-      for (const auto& row : t.rows)
-        l.append(row[c]);
-      d[py::str(t.header[c])] = l;
-    }
-  }
+  for (std::size_t c = 0; c < t.header.size(); ++c)
+    d[py::str(t.header[c])] = column(t, c);
   if (frame) {
     try {
       return py::module_::import("pandas").attr("DataFrame")(d);

@@ -5,7 +5,17 @@ set(_env
   "SAGMILL_BIN_DIR=${PROJECT_BINARY_DIR}/apps"
   "SAGMILL_DATA_DIR=${PROJECT_SOURCE_DIR}/data"
   "SAGMILL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-foreach(t theory:unit fit:unit dem:integration control:integration sweep:integration)
+execute_process(COMMAND ${Python_EXECUTABLE} -c "import pytest, numpy"
+  RESULT_VARIABLE _sagmill_no_pytest OUTPUT_QUIET ERROR_QUIET)
+if(_sagmill_no_pytest)
+  message(WARNING "${Python_EXECUTABLE} has no pytest or numpy: the Python module's tests are "
+                  "not registered (apt-get install python3-pytest python3-numpy)")
+  set(_sagmill_python_tests "")
+else()
+  set(_sagmill_python_tests theory:unit fit:unit dem:integration control:integration
+                            sweep:integration)
+endif()
+foreach(t IN LISTS _sagmill_python_tests)
   string(REPLACE ":" ";" _t "${t}")
   list(GET _t 0 name)
   list(GET _t 1 label)

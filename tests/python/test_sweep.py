@@ -10,12 +10,12 @@ DATA = SOURCE_DIR / "tests" / "integration" / "data"
 
 @pytest.fixture(scope="module")
 def tiny_sweep(tmp_path_factory):
-    """The integration tests' small sweep cut to 2 cases × 2 speeds (seconds to run)."""
+    """The integration tests' small sweep cut to 2 cases × 3 speeds (seconds to run)."""
     d = tmp_path_factory.mktemp("sweep")
     text = (DATA / "sweep-small.toml").read_text()
     text = text.replace('"sweep-small-dem.toml"', f'"{DATA / "sweep-small-dem.toml"}"')
     text = text.replace("values = [36.0, 40.0]", "values = [40.0]")
-    text = text.replace("from = 3.0\nto = 4.2\nstep = 0.3", "from = 3.0\nto = 3.3\nstep = 0.3")
+    text = text.replace("from = 3.0\nto = 4.2\nstep = 0.3", "from = 3.0\nto = 3.6\nstep = 0.3")
     text = text.replace("spinup_s = 0.8\ntransient_s = 0.2\naverage_s = 0.4",
                         "spinup_s = 0.3\ntransient_s = 0.1\naverage_s = 0.2")
     cfg = d / "tiny.toml"
@@ -26,7 +26,7 @@ def tiny_sweep(tmp_path_factory):
 def test_plan_lists_the_cases(tiny_sweep):
     p = sagmill.sweep_plan(str(tiny_sweep))
     assert [c["key"] for c in p["cases"]] == ["size_mm=40,number=200", "size_mm=40,number=260"]
-    assert p["speeds_rad_s"] == pytest.approx([3.0, 3.3])
+    assert p["speeds_rad_s"] == pytest.approx([3.0, 3.3, 3.6])
     assert p["strategy"] == "ladder"
     assert sagmill.sweep_plan(str(tiny_sweep), strategy="grid")["strategy"] == "grid"
 
@@ -49,7 +49,11 @@ def test_sweep_run_writes_the_apps_folder_bit_for_bit(tiny_sweep, tmp_path):
     assert r["status"]["totals"]["recorded"] == 2
     t = r["tables"]["optimal_speeds"]
     assert isinstance(t["optimal_speed_rad_s"], np.ndarray)
-    np.testing.assert_array_equal(t["number"], [200.0, 260.0])
+    np.testing.assert_array_equal(t["number"], [200, 260])
+    assert t["number"].dtype == np.int64
+    # The seeds are uint64 (beyond float64's integers): exact, as the journal has them.
+    plan = sagmill.sweep_plan(str(tiny_sweep))
+    assert [int(s) for s in t["seed"]] == [c["seed"] for c in plan["cases"]]
     assert t["status"] == sagmill.sweep_tables(str(tmp_path / "app"))["optimal_speeds"]["status"]
     # Run again: everything is done, nothing runs.
     again = sagmill.sweep_run(str(tiny_sweep), str(tmp_path / "py"))
