@@ -200,6 +200,27 @@ def test_ctrl_c_checkpoints_and_the_checkpoint_resumes_bit_for_bit(small_drum, a
     assert (out / "timeseries.csv").read_bytes() == (app_run / "timeseries.csv").read_bytes()
 
 
+def test_sag_dem_resumes_a_checkpoint_of_python_bit_for_bit(small_drum, app_run, tmp_path):
+    m = sagmill.Mill(small_drum, out=str(tmp_path / "p"), max_time_s=MAX_TIME_S,
+                     average_s=AVERAGE_S)
+
+    def stop(t_s):
+        if t_s > 0.3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        m.run(callback=stop, threads=1)
+    del m
+    run_app("sag_dem", "resume", tmp_path / "p" / "checkpoint.sgck", "--quiet", "--threads", 2)
+    resumed = read_json(tmp_path / "p" / "summary.json")
+    expected = read_json(app_run / "summary.json")
+    for key in ["fill", "steady_state", "probes", "charge_state_final"]:
+        assert resumed[key] == expected[key], key
+    assert resumed["timings"]["sessions"] == 2
+    assert (tmp_path / "p" / "timeseries.csv").read_bytes() == \
+        (app_run / "timeseries.csv").read_bytes()
+
+
 def test_threads_are_settable():
     before = sagmill.get_threads()
     sagmill.set_threads(1)
