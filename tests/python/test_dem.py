@@ -113,11 +113,18 @@ def test_the_particle_arrays_are_views_that_keep_the_run_alive(py_run, tmp_path)
 
 
 def test_the_callback_sees_every_sample(small_drum, tmp_path):
-    times = []
+    times, seen = [], []
     m = sagmill.Mill(small_drum, out=str(tmp_path / "cb"), max_time_s=0.2, average_s=0.1)
-    m.run(callback=times.append, threads=1)
+
+    def sample(t_s):
+        times.append(t_s)
+        if len(times) == 1:
+            seen.append(m.particles())  # inside a run: copies, which the run cannot move
+
+    m.run(callback=sample, threads=1)
     assert len(times) >= 20 and times == sorted(times)
     assert times[-1] == m.time_s  # the last sample too
+    assert seen[0]["x_m"].flags.owndata and len(seen[0]["x_m"]) == 200
 
 
 def test_a_callback_exception_stops_the_run_and_views_block_the_next_run(small_drum, tmp_path):

@@ -55,6 +55,13 @@ def test_sweep_run_writes_the_apps_folder_bit_for_bit(tiny_sweep, tmp_path):
     plan = sagmill.sweep_plan(str(tiny_sweep))
     assert [int(s) for s in t["seed"]] == [c["seed"] for c in plan["cases"]]
     assert t["status"] == sagmill.sweep_tables(str(tmp_path / "app"))["optimal_speeds"]["status"]
+    # pandas only when installed: DataFrames then, else the same dict of columns.
+    framed = sagmill.sweep_tables(str(tmp_path / "py"), pandas=True)["optimal_speeds"]
+    try:
+        import pandas  # noqa: F401
+        assert list(framed["number"]) == [200, 260]
+    except ImportError:
+        assert isinstance(framed, dict) and framed.keys() == t.keys()
     # Run again: everything is done, nothing runs.
     again = sagmill.sweep_run(str(tiny_sweep), str(tmp_path / "py"))
     assert again["already_done"] == 2 and again["run"] == 0
