@@ -51,7 +51,9 @@ find_package(Python 3.9 QUIET COMPONENTS Interpreter Development.Module)
 if(Python_FOUND)
   find_package(pybind11 2.6 CONFIG QUIET)
 endif()
-if(pybind11_FOUND)
+# Not in a sanitizer or fuzz build: an instrumented extension needs the sanitizer runtime
+# loaded before the interpreter starts (LD_PRELOAD), which nothing here sets up.
+if(pybind11_FOUND AND NOT SAGMILL_SANITIZE AND NOT SAGMILL_FUZZ)
   set(_sagmill_python_default ON)
 else()
   set(_sagmill_python_default OFF)
@@ -62,4 +64,8 @@ if(SAGMILL_WITH_PYTHON AND NOT pybind11_FOUND)
   message(FATAL_ERROR
     "SAGMILL_WITH_PYTHON=ON needs pybind11 and Python's headers. On Debian 12: apt-get install "
     "pybind11-dev python3-dev python3-numpy (or run scripts/install-deps.sh)")
+endif()
+if(SAGMILL_WITH_PYTHON AND (SAGMILL_SANITIZE OR SAGMILL_FUZZ))
+  message(FATAL_ERROR "SAGMILL_WITH_PYTHON=ON with SAGMILL_SANITIZE or SAGMILL_FUZZ: the "
+                      "Python module is not built instrumented; configure it in a plain build")
 endif()
