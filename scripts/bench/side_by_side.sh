@@ -49,6 +49,8 @@ tool="$build/tests/bench/bench_side_by_side"
 command -v liggghts >/dev/null || { echo "side_by_side.sh: liggghts missing (apt-get install liggghts)" >&2; exit 2; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mkdir -p "$out"
+out="$(cd "$out" && pwd)"  # the LIGGGHTS runs cd into the case folders
+config="$(cd "$(dirname "$config")" && pwd)/$(basename "$config")"
 raw="$out/raw.txt"
 : > "$raw.tmp"
 echo "# side_by_side.sh $(date -u +%FT%TZ) config=$config counts='$counts' sizes='$sizes' rolling=$rolling speed=$speed runs=$runs steps=$steps warm=$warm spinup=$spinup" >> "$raw.tmp"
