@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Cost per particle-step against the particle count, in the drum (docs/performance.md):
+# the default drum and charge made longer in proportion to N (length 4 m × N / 10,000, the
+# axial mesh segments with it), so that the fill fraction, the charge's depth and motion
+# and the wall contacts per particle stay those of the default 10,000-particle case (the
+# config's limit of 100 m of drum makes 250,000 the largest count). For each N the drum is
+# filled and spun up once (--spinup s at 1.5 rad/s, checkpointed); then each of --runs
+# rounds times --steps steps of every N on 1 and on 2 threads, interleaved; the peak
+# resident memory of each timed process is recorded (GNU time). Prints a table of medians:
+# particle-steps/s, ns per particle-step, the peak memory and its growth per particle.
+#
+#   scripts/bench/scale_study.sh [--counts "10000 30000 100000 250000"] [--runs 3]
+#       [--steps 300] [--spinup 1] [--out out/scale] [--build build]
+#
+# Needs a build with -DSAGMILL_BUILD_BENCHMARKS=ON and an otherwise idle machine.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+counts="10000 30000 100000 250000"
+runs=3
+steps=300
+spinup=1
+out="$here/out/scale"
+build="$here/build"
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --counts) counts="$2"; shift 2 ;;
+    --runs) runs="$2"; shift 2 ;;
+    --steps) steps="$2"; shift 2 ;;
+    --spinup) spinup="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    --build) build="$2"; shift 2 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    *) echo "scale_study.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+tool="$build/tests/bench/bench_side_by_side"
+[[ -x "$tool" ]] || { echo "scale_study.sh: $tool missing (build with -DSAGMILL_BUILD_BENCHMARKS=ON)" >&2; exit 2; }
+mkdir -p "$out"
+out="$(cd "$out" && pwd)"
+raw="$out/raw.txt"
+{
+  echo "# scale_study.sh $(date -u +%FT%TZ) counts='$counts' runs=$runs steps=$steps spinup=$spinup"
+  echo "# host: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | xargs)"
+} > "$raw.tmp"
+config_of() { echo "$out/drum-$1.toml"; }
+opts_of() { echo "--speed 1.5 --rolling cdt --spinup $spinup --state $out/state-$1.sgck"; }
+# The drums and their spun-up states first; then every timing round runs each N on 1 and 2
+# threads, so that the host's drift hits every N alike.
+for n in $counts; do
+  length=$(awk -v n="$n" 'BEGIN{printf "%.6g", 4.0 * n / 10000}')
+  axial=$(awk -v n="$n" 'BEGIN{a = int(16 * n / 10000 + 0.5); print (a < 1 ? 1 : a)}')
+  sed -e "s/^length_m = .*/length_m = $length/" -e "s/^axial_segments = .*/axial_segments = $axial/" \
+      -e "s/^ore_count = .*/ore_count = $n/" \
+      -e "s|^materials_file = \"materials/|materials_file = \"$here/data/materials/|" \
+      "$here/data/sag_dem.toml" > "$(config_of "$n")"
+  # shellcheck disable=SC2046
+  [[ -f "$out/state-$n.sgck" ]] ||
+    OMP_NUM_THREADS=2 "$tool" time "$(config_of "$n")" $(opts_of "$n") --steps 1 > /dev/null
+done
+for ((r = 1; r <= runs; r++)); do
+  for n in $counts; do
+    length=$(awk -v n="$n" 'BEGIN{printf "%.6g", 4.0 * n / 10000}')
+    for t in 1 2; do
+      # shellcheck disable=SC2046
+      line=$( { OMP_NUM_THREADS=$t /usr/bin/time -f "MAXRSS_KB %M" "$tool" time "$(config_of "$n")" \
+                $(opts_of "$n") --steps "$steps"; } 2>&1 | grep -E '^(RESULT|MAXRSS_KB)' | tr '\n' ' ')
+      rss=$(echo "$line" | sed -n 's/.*MAXRSS_KB \([0-9]*\).*/\1/p')
+      echo "$(echo "$line" | sed 's/ MAXRSS_KB [0-9]*//') maxrss_kb=$rss length_m=$length run=$r" | tee -a "$raw.tmp"
+    done
+  done
+done
+mv "$raw.tmp" "$raw"
+/usr/bin/python3 - "$raw" <<'PY' | tee "$out/table.md"
+import statistics, sys
+rows = [dict(f.split("=", 1) for f in l.split()[1:] if "=" in f)
+        for l in open(sys.argv[1]) if l.startswith("RESULT")]
+ns = sorted({int(r["particles"]) for r in rows})
+print("| particles | drum length (m) | 1 thread (particle-steps/s) | ns per particle-step | "
+      "2 threads | ns per particle-step | 1→2 | peak memory, 1 thread (MB) | bytes per particle (growth) |")
+print("|---|---|---|---|---|---|---|---|---|")
+prev = None
+for n in ns:
+    def med(t, key):
+        return statistics.median(float(r[key]) for r in rows
+                                 if int(r["particles"]) == n and r["threads"] == t)
+    r1, r2 = med("1", "rate"), med("2", "rate")
+    rss = med("1", "maxrss_kb") * 1024
+    length = next(r["length_m"] for r in rows if int(r["particles"]) == n)
+    growth = "–" if prev is None else f"{(rss - prev[1]) / (n - prev[0]):.0f}"
+    print(f"| {n} | {length} | {r1:.3g} | {1e9 / r1:.0f} | {r2:.3g} | {1e9 / r2:.0f} | "
+          f"{r2 / r1:.2f}× | {rss / 2**20:.0f} | {growth} |")
+    prev = (n, rss)
+PY
