@@ -14,9 +14,30 @@
 //       history, the same rolling model, time step, skin, gravity and rotation) and
 //       case.txt (what produced it).
 //
+//       It also writes in.physics: the same case with the drum as a mesh/surface/stress
+//       (torque about the axis through the origin), the wall force stored per particle, the
+//       pair contacts per particle (compute contact/atom) and, every probe sample interval
+//       of the config, one dump frame and one torque line, for --settle + --average s;
+//
+//   bench_side_by_side measure CONFIG OUT.json [options]
+//       restore (or make) the same spun-up state, run --settle + --average s, take the
+//       probes every sample interval with sagmill's own probe code and write the statistics
+//       of the averaging window (the last --average s) to OUT.json, the series to OUT.csv;
+//
+//   bench_side_by_side measure-liggghts CONFIG DIR OUT.json [options]
+//       read DIR/dump.txt and DIR/torque.txt of an in.physics run frame by frame, put each
+//       frame into a ParticleData and feed it through the same sample_probes(), the same
+//       accumulator, batch means and steady-state test as `measure`: nothing is computed
+//       twice. Free flight needs the contacts the dump lacks: a particle is in contact when
+//       LIGGGHTS' contact/atom count is > 0 (pairs with overlap > 0) or its stored wall
+//       force is non-zero (a wall contact with overlap > 0), sagmill's definition (pairs
+//       touching in the last force pass plus wall contacts).
+//
 // Options: --ore-count N, --ore-size-mm D, --speed W (rad/s), --rolling none|cdt|epsd,
 // --spinup S (simulated seconds of rotation before the state is taken, default 3),
-// --steps N (timed steps, default 1000), --state FILE (a checkpoint of the spun-up mill:
+// --steps N (timed steps, default 1000), --settle S and --average A (simulated seconds after
+// the spin-up that are discarded, then averaged; defaults 1 and 4), --state FILE (a
+// checkpoint of the spun-up mill:
 // restored when it exists, else written after the spin-up). The spin-up is not timed: it is the
 // same work for both codes only in distribution, so each code times its own steady window.
 //
@@ -27,6 +48,7 @@
 // boundary); a closed slice or the whole drum are fine.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,8 +56,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "sagmill/dem/drum/mesh_io.hpp"
@@ -43,6 +67,7 @@
 #include "sagmill/dem/measure/mill_run.hpp"
 #include "sagmill/dem/measure/output_settings.hpp"
 #include "sagmill/dem/measure/probes.hpp"
+#include "sagmill/dem/measure/steady_state.hpp"
 #include "sagmill/io/atomic_file.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 #include "sagmill/io/config.hpp"
@@ -65,14 +90,19 @@ struct Options {
   std::string rolling;
   double spinup_s = 3.0;
   std::uint64_t steps = 1000;
-  fs::path state;  ///< checkpoint of the spun-up mill: restored when present, else written
+  double settle_s = 1.0;   ///< measure: discarded after the spin-up
+  double average_s = 4.0;  ///< measure: averaged after the settling
+  fs::path out;            ///< measure: OUT.json
+  fs::path state;          ///< checkpoint of the spun-up mill: restored when present, else written
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "bench_side_by_side: %s\nusage: bench_side_by_side time CONFIG [options] | "
-               "liggghts CONFIG DIR [options]\n  options: --ore-count N --ore-size-mm D "
-               "--speed W --rolling none|cdt|epsd --spinup S --steps N --state FILE\n",
+               "liggghts CONFIG DIR [options] | measure CONFIG OUT.json [options] | "
+               "measure-liggghts CONFIG DIR OUT.json [options]\n  options: --ore-count N "
+               "--ore-size-mm D --speed W --rolling none|cdt|epsd --spinup S --steps N "
+               "--settle S --average A --state FILE\n",
                why.c_str());
   std::exit(2);
 }
@@ -98,6 +128,10 @@ Options parse(int argc, char** argv) {
       o.spinup_s = std::stod(value());
     } else if (a == "--steps") {
       o.steps = std::stoull(value());
+    } else if (a == "--settle") {
+      o.settle_s = std::stod(value());
+    } else if (a == "--average") {
+      o.average_s = std::stod(value());
     } else if (a == "--state") {
       o.state = value();
     } else if (a.rfind("--", 0) == 0) {
@@ -113,9 +147,17 @@ Options parse(int argc, char** argv) {
   } else if (o.mode == "liggghts" && pos.size() == 3) {
     o.config = pos[1];
     o.dir = pos[2];
+  } else if (o.mode == "measure" && pos.size() == 3) {
+    o.config = pos[1];
+    o.out = pos[2];
+  } else if (o.mode == "measure-liggghts" && pos.size() == 4) {
+    o.config = pos[1];
+    o.dir = pos[2];
+    o.out = pos[3];
   } else {
     usage("wrong arguments for mode '" + o.mode + "'");
   }
+  if (!(o.settle_s >= 0.0) || !(o.average_s > 0.0)) usage("--settle >= 0 and --average > 0");
   return o;
 }
 
@@ -129,13 +171,19 @@ std::string read_text(const fs::path& p) {
 
 // The spec as sag_dem reads it (every section validated, unknown keys refused), with the
 // command line's overrides.
-dem::MillSpec load_spec(const Options& o, std::string& config_hash) {
+struct Setup {
+  dem::ProbeSettings probes;
+  dem::RunProtocol protocol;
+};
+
+dem::MillSpec load_spec(const Options& o, std::string& config_hash, Setup* setup = nullptr) {
   const std::string text = read_text(o.config);
   const io::Config cfg = io::Config::parse(text, o.config.string());
   const auto root = cfg.root();
   dem::MillSpec spec = dem::read_mill_spec(root, o.config.parent_path());
-  (void)dem::ProbeSettings::from_config(root.section("probes"));
-  (void)dem::RunProtocol::from_config(root);
+  const dem::ProbeSettings probes = dem::ProbeSettings::from_config(root.section("probes"));
+  const dem::RunProtocol protocol = dem::RunProtocol::from_config(root);
+  if (setup) *setup = {probes, protocol};
   (void)dem::read_output_settings(root);
   cfg.reject_unknown_keys();
   std::ostringstream ov;
@@ -214,6 +262,285 @@ int time_steps(const Options& o) {
   return 0;
 }
 
+// The sampling both codes share: a sample every steps_per_sample steps (the config's
+// sample interval rounded to whole steps, as MillRun does), the first settle_samples
+// discarded, the next average_samples averaged.
+struct MeasurePlan {
+  std::uint64_t steps_per_sample = 1;
+  std::uint64_t settle_samples = 0;
+  std::uint64_t total_samples = 0;
+};
+
+MeasurePlan measure_plan(const Options& o, const dem::RunProtocol& protocol, double dt) {
+  MeasurePlan m;
+  m.steps_per_sample = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(protocol.sample_interval_s / dt)));
+  const double interval = static_cast<double>(m.steps_per_sample) * dt;
+  m.settle_samples = static_cast<std::uint64_t>(std::llround(o.settle_s / interval));
+  m.total_samples =
+      m.settle_samples +
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(o.average_s / interval)));
+  return m;
+}
+
+// The samples of one code's run after the spin-up, and their statistics: the averaging
+// window in sagmill's ProbeAccumulator (batch means, 10 batches), the whole series in
+// sagmill's SteadyStateDetector (kinetic energy and power, the config's [steady_state]).
+class Recorder {
+ public:
+  Recorder(const dem::ProbeSettings& probes, const dem::RunProtocol& protocol,
+           const MeasurePlan& plan, double t0_s, double charge_mass_kg)
+      : probes_(probes),
+        plan_(plan),
+        t0_(t0_s),
+        window_(static_cast<std::size_t>(probes.zone.bins)),
+        detector_(steady_settings(protocol, charge_mass_kg),
+                  std::vector<std::string>{"kinetic_energy_j", "power_w"}) {}
+
+  void add(const dem::ProbeSample& s, double mass_kg) {
+    ++count_;
+    detector_.add(s.time_s, {s.kinetic_energy_j, s.drum.power_w});
+    std::vector<double> row = s.values();
+    row.push_back(mass_kg);
+    csv_rows_.push_back(row);
+    if (count_ <= plan_.settle_samples) return;
+    window_.add(s);
+    band_.push_back(s.band_mass);
+    mass_.push_back(mass_kg);
+  }
+  std::size_t count() const { return count_; }
+
+  nlohmann::json result(const std::string& code, const std::string& rolling, double omega,
+                        std::size_t particles) const {
+    auto stat = [](const dem::MeanWithError& m) {
+      return nlohmann::json{{"mean", m.mean}, {"se", m.standard_error}, {"samples", m.samples}};
+    };
+    nlohmann::json q;
+    for (const char* c : {"power_w", "torque_n_m", "nz_all", "nz_free", "free_flight_fraction",
+                          "carried_over_fraction", "kinetic_energy_j", "contacts"}) {
+      q[c] = stat(window_.stat(c));
+    }
+    q["mass_kg"] = stat(dem::batch_means(mass_));
+    // Shoulder and toe as sag_dem reports them (from the window's mean profile); their
+    // error by the same batch means: the profile of each of 10 contiguous batches.
+    const auto mean_angles =
+        dem::shoulder_and_toe(window_.mean_band_mass(), probes_.profile_bin_deg,
+                              probes_.profile_threshold, probes_.smooth_bins());
+    const std::size_t batches = 10, per = band_.size() / batches;
+    std::vector<double> shoulders, toes;
+    for (std::size_t b = 0; b < batches && per > 0; ++b) {
+      std::vector<double> mean(band_.front().size(), 0.0);
+      for (std::size_t k = b * per; k < (b + 1) * per; ++k)
+        for (std::size_t j = 0; j < mean.size(); ++j)
+          mean[j] += band_[k][j] / static_cast<double>(per);
+      const auto a = dem::shoulder_and_toe(mean, probes_.profile_bin_deg, probes_.profile_threshold,
+                                           probes_.smooth_bins());
+      shoulders.push_back(a.first);
+      toes.push_back(a.second);
+    }
+    auto angle = [&](double value, const std::vector<double>& per_batch) {
+      const dem::MeanWithError m = dem::batch_means(per_batch, per_batch.size());
+      return nlohmann::json{{"mean", value}, {"se", m.standard_error}, {"samples", band_.size()}};
+    };
+    q["shoulder_deg"] = angle(mean_angles.first, shoulders);
+    q["toe_deg"] = angle(mean_angles.second, toes);
+    const auto spread = detector_.last_relative_spread();
+    const double interval = csv_rows_.size() > 1 ? csv_rows_[1][0] - csv_rows_[0][0] : 0.0;
+    return {{"code", code},
+            {"omega_rad_s", omega},
+            {"rolling", rolling},
+            {"particles", particles},
+            {"start_s", t0_},
+            {"sample_interval_s", interval},
+            {"average_from_s", t0_ + static_cast<double>(plan_.settle_samples) * interval},
+            {"average_to_s", csv_rows_.empty() ? t0_ : csv_rows_.back()[0]},
+            {"samples", count_},
+            {"window_samples", window_.size()},
+            {"steady", detector_.steady()},
+            {"steady_since_s", detector_.steady_since_s()},
+            {"last_spread_ke", spread.size() > 0 ? spread[0] : -1.0},
+            {"last_spread_power", spread.size() > 1 ? spread[1] : -1.0},
+            {"probes", q}};
+  }
+
+  std::string csv() const {
+    std::ostringstream o;
+    o.precision(10);
+    const auto cols = dem::ProbeSample::columns();
+    for (std::size_t c = 0; c < cols.size(); ++c)
+      o << cols[c] << ',';
+    o << "mass_kg\n";
+    for (const auto& r : csv_rows_) {
+      for (std::size_t c = 0; c < r.size(); ++c)
+        o << (c ? "," : "") << r[c];
+      o << '\n';
+    }
+    return o.str();
+  }
+
+ private:
+  static dem::SteadyStateSettings steady_settings(const dem::RunProtocol& p, double mass_kg) {
+    dem::SteadyStateSettings st = p.steady;  // the floor as MillRun sets it
+    st.absolute_floor = std::max(st.absolute_floor, p.steady_floor_per_kg * mass_kg);
+    return st;
+  }
+  dem::ProbeSettings probes_;
+  MeasurePlan plan_;
+  double t0_;
+  std::size_t count_ = 0;
+  dem::ProbeAccumulator window_;
+  dem::SteadyStateDetector detector_;
+  std::vector<std::vector<double>> band_;
+  std::vector<double> mass_;
+  std::vector<std::vector<double>> csv_rows_;
+};
+
+double total_mass(const dem::ParticleData& p) {
+  double m = 0.0;
+  for (double v : p.mass)
+    m += v;
+  return m;
+}
+
+void write_result(const Options& o, const Recorder& r, const nlohmann::json& j) {
+  io::write_file_atomically(o.out, j.dump(2) + "\n");
+  fs::path csv = o.out;
+  csv.replace_extension(".csv");
+  io::write_file_atomically(csv, r.csv());
+  std::printf("wrote %s and %s (%zu samples)\n", o.out.string().c_str(), csv.string().c_str(),
+              r.count());
+}
+
+// The MillRun of the config (its probe settings as sag_dem completes them: drum radius,
+// length, profile smoothing of one lifter spacing), in the spun-up state.
+std::unique_ptr<dem::MillRun> spun_up_run(const Options& o, MeasurePlan& plan) {
+  std::string hash;
+  Setup setup;
+  dem::MillSpec spec = load_spec(o, hash, &setup);
+  auto run = std::make_unique<dem::MillRun>(std::move(spec), setup.probes, setup.protocol);
+  spin_up(run->mill(), o);
+  plan = measure_plan(o, setup.protocol, run->mill().simulation().time_step());
+  return run;
+}
+
+int measure_sagmill(const Options& o) {
+  MeasurePlan plan;
+  auto run = spun_up_run(o, plan);
+  dem::Mill& mill = run->mill();
+  const dem::Simulation& sim = mill.simulation();
+  Recorder rec(run->probes(), run->protocol(), plan, mill.time_s(), total_mass(sim.particles()));
+  std::vector<std::uint32_t> counts;
+  for (std::uint64_t k = 0; k < plan.total_samples; ++k) {
+    mill.advance(plan.steps_per_sample);
+    const dem::DrumState drum{mill.omega(), mill.drum_angle_rad(), mill.drum_torque_z_n_m(),
+                              mill.drum_power_w()};
+    dem::ProbeSample s = dem::sample_probes(sim, run->probes(), drum, counts);
+    s.time_s = mill.time_s();
+    rec.add(s, total_mass(sim.particles()));
+  }
+  write_result(o, rec,
+               rec.result("sagmill", sim.contact_model().spec().rolling, mill.omega(),
+                          sim.particles().size()));
+  return 0;
+}
+
+// LIGGGHTS' fix ave/time file: "step v1 v2 v3" lines after '#' comments.
+std::unordered_map<std::uint64_t, std::vector<double>> read_torque(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw sagmill::InputError("cannot read " + file.string());
+  std::unordered_map<std::uint64_t, std::vector<double>> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream l(line);
+    std::uint64_t step = 0;
+    std::vector<double> v(3, 0.0);
+    if (!(l >> step >> v[0] >> v[1] >> v[2])) {
+      throw sagmill::InputError(file.string() + ": bad line '" + line + "'");
+    }
+    out[step] = v;
+  }
+  return out;
+}
+
+int measure_liggghts(const Options& o) {
+  MeasurePlan plan;
+  auto run = spun_up_run(o, plan);
+  const dem::Mill& mill = run->mill();
+  const dem::Simulation& sim = mill.simulation();
+  const dem::ParticleData& ref = sim.particles();  // radius, mass, inertia, material by id
+  std::unordered_map<std::uint64_t, std::size_t> slot;
+  for (std::size_t k = 0; k < ref.size(); ++k)
+    slot[ref.id[k] + 1] = k;  // LIGGGHTS ids are sagmill's + 1 (charge.data)
+  const double t0 = mill.time_s(), dt = sim.time_step(), omega = mill.omega();
+  const double angle0 = mill.drum_angle_rad();
+  const auto torque = read_torque(o.dir / "torque.txt");
+  Recorder rec(run->probes(), run->protocol(), plan, t0, total_mass(ref));
+
+  const fs::path dump = o.dir / "dump.txt";
+  std::ifstream in(dump);
+  if (!in) throw sagmill::InputError("cannot read " + dump.string());
+  auto fail = [&](const std::string& why) {
+    throw sagmill::InputError(dump.string() + ": " + why);
+  };
+  std::string line;
+  std::vector<std::uint32_t> counts;
+  dem::ParticleData frame;
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM: TIMESTEP", 0) != 0) continue;
+    std::uint64_t step = 0;
+    std::size_t n = 0;
+    if (!(in >> step)) fail("no timestep");
+    std::getline(in, line);
+    std::getline(in, line);  // ITEM: NUMBER OF ATOMS
+    if (!(in >> n)) fail("no atom count");
+    std::getline(in, line);
+    for (int k = 0; k < 4; ++k)
+      std::getline(in, line);  // ITEM: BOX BOUNDS + 3 lines
+    std::getline(in, line);    // ITEM: ATOMS id x y z vx vy vz omegax ... c_cn f_force_walls[1..3]
+    if (line.rfind("ITEM: ATOMS id x y z vx vy vz omegax omegay omegaz c_cn f_force_walls", 0) !=
+        0) {
+      fail("unexpected columns: " + line);
+    }
+    frame = dem::ParticleData{};
+    counts.clear();
+    std::size_t contacts2 = 0, wall = 0;  // 2 × pair contacts, wall contacts
+    for (std::size_t a = 0; a < n; ++a) {
+      std::uint64_t id = 0;
+      double x, y, z, vx, vy, vz, wx, wy, wz, cn, f1, f2, f3;
+      if (!(in >> id >> x >> y >> z >> vx >> vy >> vz >> wx >> wy >> wz >> cn >> f1 >> f2 >> f3)) {
+        fail("short frame at step " + std::to_string(step));
+      }
+      const auto it = slot.find(id);
+      if (it == slot.end()) fail("unknown atom id " + std::to_string(id));
+      const std::size_t r = it->second;
+      frame.push_back({x, y, z}, {vx, vy, vz}, {wx, wy, wz}, ref.radius[r], ref.mass[r],
+                      ref.inertia[r], ref.material[r], ref.id[r]);
+      const bool touches_wall = f1 != 0.0 || f2 != 0.0 || f3 != 0.0;
+      counts.push_back(static_cast<std::uint32_t>(std::lround(cn)) + (touches_wall ? 1u : 0u));
+      contacts2 += static_cast<std::size_t>(std::lround(cn));
+      wall += touches_wall ? 1 : 0;
+    }
+    if (step == 0) continue;  // the handed-over state itself, not a sample
+    const auto tq = torque.find(step);
+    if (tq == torque.end()) fail("no torque line for step " + std::to_string(step));
+    const double t = t0 + static_cast<double>(step) * dt;
+    // f_drum[6]: the torque of the charge on the mesh; sagmill's is the drum's on the charge.
+    const double tz = -tq->second[2];
+    const dem::DrumState drum{omega, angle0 + omega * (t - t0), tz, tz * omega};
+    rec.add(dem::sample_probes(frame, counts, contacts2 / 2 + wall, t, run->probes(), drum),
+            total_mass(frame));
+  }
+  if (rec.count() != plan.total_samples) {
+    fail(std::to_string(rec.count()) + " frames after step 0, expected " +
+         std::to_string(plan.total_samples) +
+         " (a run of in.physics written with the same options)");
+  }
+  write_result(o, rec,
+               rec.result("liggghts", sim.contact_model().spec().rolling, omega, ref.size()));
+  return 0;
+}
+
 // n × n matrix of a per-pair value, LIGGGHTS' peratomtypepair order (row-major).
 template <class F>
 std::string pair_matrix(const dem::MaterialTable& t, F&& value) {
@@ -228,7 +555,8 @@ std::string pair_matrix(const dem::MaterialTable& t, F&& value) {
 
 int write_liggghts(const Options& o) {
   std::string hash;
-  const dem::MillSpec spec = load_spec(o, hash);
+  Setup setup;
+  const dem::MillSpec spec = load_spec(o, hash, &setup);
   dem::Mill mill(spec);
   if (!mill.mesh()) throw sagmill::InputError("the LIGGGHTS case needs a mesh drum");
   spin_up(mill, o);
@@ -274,61 +602,90 @@ int write_liggghts(const Options& o) {
                             (rolling == "none" ? "" : " rolling_friction " + rolling);
   const dem::Vec3 g = sim.settings().gravity;
   const double g_norm = norm(g);
-  std::ostringstream in;
-  in.precision(17);
-  in << made_by << "\n"
-     << "# LIGGGHTS 3.8 twin of a sagmill run: " << o.config.string() << ", after " << o.spinup_s
-     << " s of rotation.\n"
-     << "#   mpirun -np P liggghts -in in.drum -var pz P -var warm W -var steps N\n"
-     << "# (P ranks split along the drum axis z; W untimed steps that build LIGGGHTS' own\n"
-     << "# contact history; N timed steps: the last 'Loop time' line.)\n"
-     << "atom_style      granular\natom_modify     map array\nboundary        f f f\n"
-     << "newton          off\ncommunicate     single vel yes\nunits           si\n"
-     << "hard_particles  yes\n"
-     << "processors      1 1 ${pz}\nread_data       charge.data\n"
-     << "neighbor        " << sim.skin() << " bin\nneigh_modify    delay 0\n";
-  std::ostringstream e, nu;
-  e.precision(17);
-  nu.precision(17);
-  for (std::size_t m = 0; m < mats.size(); ++m) {
-    e << ' ' << mats[static_cast<int>(m)].youngs_modulus();
-    nu << ' ' << mats[static_cast<int>(m)].poisson;
-  }
-  in << "fix             m1 all property/global youngsModulus peratomtype" << e.str() << '\n'
-     << "fix             m2 all property/global poissonsRatio peratomtype" << nu.str() << '\n'
-     << "fix             m3 all property/global coefficientRestitution peratomtypepair "
-     << mats.size() << pair_matrix(mats, [](const dem::Interaction& i) { return i.restitution; })
-     << '\n'
-     << "fix             m4 all property/global coefficientFriction peratomtypepair " << mats.size()
-     << pair_matrix(mats, [](const dem::Interaction& i) { return i.sliding_friction; }) << '\n';
-  if (rolling != "none") {
-    in << "fix             m5 all property/global coefficientRollingFriction peratomtypepair "
-       << mats.size()
-       << pair_matrix(mats, [](const dem::Interaction& i) { return i.rolling_friction; }) << '\n';
-  }
-  if (rolling == "epsd") {
-    in << "fix             m6 all property/global coefficientRollingViscousDamping "
-          "peratomtypepair "
-       << mats.size()
-       << pair_matrix(mats, [](const dem::Interaction& i) { return i.rolling_damping; }) << '\n';
-  }
   const double omega = mill.omega();
-  in << "pair_style      gran " << model << "\npair_coeff      * *\n"
-     << "timestep        " << sim.time_step() << '\n'
-     << "fix             grav all gravity " << g_norm << " vector " << g.x / g_norm << ' '
-     << g.y / g_norm << ' ' << g.z / g_norm << '\n'
-     << "fix             drum all mesh/surface file drum.stl type " << mill.liner_material() + 1
-     << '\n'
-     << "fix             walls all wall/gran " << model << " mesh n_meshes 1 meshes drum\n"
-     << "fix             integr all nve/sphere\n";
-  if (omega != 0.0) {
-    in << "fix             spin all move/mesh mesh drum rotate origin 0.0 0.0 0.0 axis 0.0 0.0 "
-       << (omega > 0 ? "1.0" : "-1.0") << " period " << 2.0 * M_PI / std::abs(omega) << '\n';
-  }
-  in << "thermo_style    custom step atoms ke cpu\nthermo          1000\n"
-     << "thermo_modify   lost ignore norm no\n"
-     << "run             ${warm}\nrun             ${steps}\n";
-  io::write_file_atomically(o.dir / "in.drum", in.str());
+  const MeasurePlan plan = measure_plan(o, setup.protocol, sim.time_step());
+  // physics: in.physics (probes: dump frames, torque), else in.drum (timing).
+  auto deck = [&](bool physics) {
+    std::ostringstream in;
+    in.precision(17);
+    in << made_by << "\n"
+       << "# LIGGGHTS 3.8 twin of a sagmill run: " << o.config.string() << ", after " << o.spinup_s
+       << " s of rotation.\n";
+    if (physics) {
+      in << "#   liggghts -in in.physics -var pz 1\n"
+         << "# (" << plan.total_samples << " samples of " << plan.steps_per_sample
+         << " steps: dump.txt and torque.txt for bench_side_by_side measure-liggghts.)\n";
+    } else {
+      in << "#   mpirun -np P liggghts -in in.drum -var pz P -var warm W -var steps N\n"
+         << "# (P ranks split along the drum axis z; W untimed steps that build LIGGGHTS' own\n"
+         << "# contact history; N timed steps: the last 'Loop time' line.)\n";
+    }
+    in << "atom_style      granular\natom_modify     map array\nboundary        f f f\n"
+       << "newton          off\ncommunicate     single vel yes\nunits           si\n"
+       << "hard_particles  yes\n"
+       << "processors      1 1 ${pz}\nread_data       charge.data\n"
+       << "neighbor        " << sim.skin() << " bin\nneigh_modify    delay 0\n";
+    std::ostringstream e, nu;
+    e.precision(17);
+    nu.precision(17);
+    for (std::size_t m = 0; m < mats.size(); ++m) {
+      e << ' ' << mats[static_cast<int>(m)].youngs_modulus();
+      nu << ' ' << mats[static_cast<int>(m)].poisson;
+    }
+    in << "fix             m1 all property/global youngsModulus peratomtype" << e.str() << '\n'
+       << "fix             m2 all property/global poissonsRatio peratomtype" << nu.str() << '\n'
+       << "fix             m3 all property/global coefficientRestitution peratomtypepair "
+       << mats.size() << pair_matrix(mats, [](const dem::Interaction& i) { return i.restitution; })
+       << '\n'
+       << "fix             m4 all property/global coefficientFriction peratomtypepair "
+       << mats.size()
+       << pair_matrix(mats, [](const dem::Interaction& i) { return i.sliding_friction; }) << '\n';
+    if (rolling != "none") {
+      in << "fix             m5 all property/global coefficientRollingFriction peratomtypepair "
+         << mats.size()
+         << pair_matrix(mats, [](const dem::Interaction& i) { return i.rolling_friction; }) << '\n';
+    }
+    if (rolling == "epsd") {
+      in << "fix             m6 all property/global coefficientRollingViscousDamping "
+            "peratomtypepair "
+         << mats.size()
+         << pair_matrix(mats, [](const dem::Interaction& i) { return i.rolling_damping; }) << '\n';
+    }
+    in << "pair_style      gran " << model << "\npair_coeff      * *\n"
+       << "timestep        " << sim.time_step() << '\n'
+       << "fix             grav all gravity " << g_norm << " vector " << g.x / g_norm << ' '
+       << g.y / g_norm << ' ' << g.z / g_norm << '\n'
+       << "fix             drum all mesh/surface" << (physics ? "/stress" : "")
+       << " file drum.stl type " << mill.liner_material() + 1
+       << (physics ? " stress on reference_point 0.0 0.0 0.0" : "") << '\n'
+       << "fix             walls all wall/gran " << model << " mesh n_meshes 1 meshes drum"
+       << (physics ? " store_force yes" : "") << "\n"
+       << "fix             integr all nve/sphere\n";
+    if (omega != 0.0) {
+      in << "fix             spin all move/mesh mesh drum rotate origin 0.0 0.0 0.0 axis 0.0 0.0 "
+         << (omega > 0 ? "1.0" : "-1.0") << " period " << 2.0 * M_PI / std::abs(omega) << '\n';
+    }
+    in << "thermo_style    custom step atoms ke cpu\nthermo          1000\n"
+       << "thermo_modify   lost ignore norm no\n";
+    if (physics) {
+      // The torque of the charge on the mesh about the origin (f_drum[4..6]) and one frame
+      // per probe sample, at the steps sagmill samples (measure_plan).
+      const std::uint64_t every = plan.steps_per_sample;
+      in << "compute         cn all contact/atom\n"
+         << "fix             tq all ave/time " << every << " 1 " << every
+         << " f_drum[4] f_drum[5] f_drum[6] file torque.txt\n"
+         << "dump            frames all custom " << every
+         << " dump.txt id x y z vx vy vz omegax omegay omegaz c_cn f_force_walls[1] "
+            "f_force_walls[2] f_force_walls[3]\n"
+         << "dump_modify     frames sort id\n"
+         << "run             " << every * plan.total_samples << '\n';
+    } else {
+      in << "run             ${warm}\nrun             ${steps}\n";
+    }
+    return in.str();
+  };
+  io::write_file_atomically(o.dir / "in.drum", deck(false));
+  io::write_file_atomically(o.dir / "in.physics", deck(true));
 
   std::ostringstream c;
   c.precision(17);
@@ -346,7 +703,10 @@ int write_liggghts(const Options& o) {
 int main(int argc, char** argv) {
   const Options o = parse(argc, argv);
   try {
-    return o.mode == "time" ? time_steps(o) : write_liggghts(o);
+    if (o.mode == "time") return time_steps(o);
+    if (o.mode == "measure") return measure_sagmill(o);
+    if (o.mode == "measure-liggghts") return measure_liggghts(o);
+    return write_liggghts(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_side_by_side: %s\n", e.what());
     return 2;

@@ -113,6 +113,33 @@ TEST(Probes, ParticlesResTingInContactAreNotInFreeFlight) {
   EXPECT_EQ(p.free_flight_fraction, 0.5);
 }
 
+// The overload that takes another code's frame (bench_side_by_side measure-liggghts) must
+// give the engine's sample when handed the engine's own particles and contact counts.
+TEST(Probes, FrameOverloadGivesTheEngineSample) {
+  SimulationSettings st;
+  Simulation sim(st, table1(pair(0.5, 0.5)));
+  sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, -0.3, 0}, Vec3{0, 1, 0}, kLiner));
+  sim.add_particle({{-0.5, -0.3 + 0.0199, 0}, {0.3, 0, 0}, {0, 0, 2}, 0.02, kOre});
+  sim.add_particle({{-0.5, -0.3 + 0.0597, 0}, {}, {}, 0.02, kOre});  // on top of the first
+  sim.add_particle({{0.2, 0.5, 0}, {0, -1, 0}, {}, 0.02, kSteel});
+  sim.add_particle({{0.9, -0.1, 0}, {}, {}, 0.02, kOre});  // in the shell band
+  sim.initialize();
+  ProbeSettings s;
+  s.drum_radius_m = 1.0;
+  const DrumState drum{1.5, 0.25, 30.0, 45.0};
+  std::vector<std::uint32_t> counts;
+  const ProbeSample a = sample_probes(sim, s, drum, counts);
+  const ProbeSample b =
+      sample_probes(sim.particles(), counts, sim.contact_count(), sim.time(), s, drum);
+  EXPECT_EQ(a.values(), b.values());
+  EXPECT_EQ(a.nz_bins_all, b.nz_bins_all);
+  EXPECT_EQ(a.nz_bins_free, b.nz_bins_free);
+  EXPECT_EQ(a.band_mass, b.band_mass);
+  EXPECT_EQ(a.free_flight_fraction, 0.5);  // the pair touching each other and the plane
+  std::vector<std::uint32_t> wrong(counts.size() + 1, 0);
+  EXPECT_THROW(sample_probes(sim.particles(), wrong, 0, 0.0, s, drum), std::invalid_argument);
+}
+
 TEST(ImpactSpectrum, DroppedSphereHitsWithItsFallEnergy) {
   SimulationSettings st;
   Simulation sim(st, table1(pair(0.5, 0.5)));

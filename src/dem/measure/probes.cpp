@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <tuple>
 
 #include "dem/engine/state_bytes.hpp"
@@ -176,13 +177,21 @@ std::pair<double, double> shoulder_and_toe(const std::vector<double>& raw, doubl
 
 ProbeSample sample_probes(const Simulation& sim, const ProbeSettings& s, const DrumState& drum,
                           std::vector<std::uint32_t>& counts) {
-  const ParticleData& p = sim.particles();
+  sim.particle_contact_counts(counts);
+  return sample_probes(sim.particles(), counts, sim.contact_count(), sim.time(), s, drum);
+}
+
+ProbeSample sample_probes(const ParticleData& p, const std::vector<std::uint32_t>& counts,
+                          std::size_t contacts, double time_s, const ProbeSettings& s,
+                          const DrumState& drum) {
   const std::size_t n = p.size();
+  if (counts.size() != n) {
+    throw std::invalid_argument("sample_probes: one contact count per particle needed");
+  }
   const double R = s.drum_radius_m;
   const double band_r2 = (1.0 - s.shell_band) * (1.0 - s.shell_band) * R * R;
-  sim.particle_contact_counts(counts);
   ProbeSample out;
-  out.time_s = sim.time();
+  out.time_s = time_s;
   out.drum = drum;
   out.nz_bins_all.assign(static_cast<std::size_t>(s.zone.bins), 0.0);
   out.nz_bins_free.assign(static_cast<std::size_t>(s.zone.bins), 0.0);
@@ -214,7 +223,6 @@ ProbeSample sample_probes(const Simulation& sim, const ProbeSettings& s, const D
     out.nz_free += out.nz_bins_free[b];
   }
   out.kinetic_energy_j = ke;
-  std::size_t contacts = sim.contact_count();
   out.contacts = static_cast<double>(contacts);
   if (n > 0) {
     out.free_flight_fraction = static_cast<double>(free) / static_cast<double>(n);

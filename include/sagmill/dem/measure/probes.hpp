@@ -127,6 +127,14 @@ std::pair<double, double> shoulder_and_toe(const std::vector<double>& band_mass_
 ProbeSample sample_probes(const Simulation& sim, const ProbeSettings& settings,
                           const DrumState& drum, std::vector<std::uint32_t>& counts);
 
+/// The same sample from a state that did not come from this engine (a frame of another
+/// code's dump, tests/bench/bench_side_by_side.cpp): `contact_counts[i]` is particle i's
+/// pair plus wall contacts (0: in free flight), `contacts` their total. The overload above
+/// calls this one, so both sides of a comparison go through the same definitions.
+ProbeSample sample_probes(const ParticleData& particles,
+                          const std::vector<std::uint32_t>& contact_counts, std::size_t contacts,
+                          double time_s, const ProbeSettings& settings, const DrumState& drum);
+
 /// Collision spectra per material pair: impact energy and normal dissipation.
 class ImpactSpectra {
  public:
