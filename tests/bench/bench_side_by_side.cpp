@@ -297,16 +297,20 @@ class Recorder {
         detector_(steady_settings(protocol, charge_mass_kg),
                   std::vector<std::string>{"kinetic_energy_j", "power_w"}) {}
 
-  void add(const dem::ProbeSample& s, double mass_kg) {
+  // contact_power_w: Σ F·v_wall over the drum's contacts, the drive power without the
+  // rolling couples on the drum (what LIGGGHTS' mesh/surface/stress torque holds).
+  void add(const dem::ProbeSample& s, double mass_kg, double contact_power_w) {
     ++count_;
     detector_.add(s.time_s, {s.kinetic_energy_j, s.drum.power_w});
     std::vector<double> row = s.values();
     row.push_back(mass_kg);
+    row.push_back(contact_power_w);
     csv_rows_.push_back(row);
     if (count_ <= plan_.settle_samples) return;
     window_.add(s);
     band_.push_back(s.band_mass);
     mass_.push_back(mass_kg);
+    contact_power_.push_back(contact_power_w);
   }
   std::size_t count() const { return count_; }
 
@@ -321,6 +325,7 @@ class Recorder {
       q[c] = stat(window_.stat(c));
     }
     q["mass_kg"] = stat(dem::batch_means(mass_));
+    q["contact_power_w"] = stat(dem::batch_means(contact_power_));
     // Shoulder and toe as sag_dem reports them (from the window's mean profile); their
     // error by the same batch means: the profile of each of 10 contiguous batches.
     const auto mean_angles =
@@ -369,7 +374,7 @@ class Recorder {
     const auto cols = dem::ProbeSample::columns();
     for (std::size_t c = 0; c < cols.size(); ++c)
       o << cols[c] << ',';
-    o << "mass_kg\n";
+    o << "mass_kg,contact_power_w\n";
     for (const auto& r : csv_rows_) {
       for (std::size_t c = 0; c < r.size(); ++c)
         o << (c ? "," : "") << r[c];
@@ -391,7 +396,7 @@ class Recorder {
   dem::ProbeAccumulator window_;
   dem::SteadyStateDetector detector_;
   std::vector<std::vector<double>> band_;
-  std::vector<double> mass_;
+  std::vector<double> mass_, contact_power_;
   std::vector<std::vector<double>> csv_rows_;
 };
 
@@ -436,7 +441,7 @@ int measure_sagmill(const Options& o) {
                               mill.drum_power_w()};
     dem::ProbeSample s = dem::sample_probes(sim, run->probes(), drum, counts);
     s.time_s = mill.time_s();
-    rec.add(s, total_mass(sim.particles()));
+    rec.add(s, total_mass(sim.particles()), mill.contact_power_w());
   }
   write_result(o, rec,
                rec.result("sagmill", sim.contact_model().spec().rolling, mill.omega(),
@@ -529,7 +534,7 @@ int measure_liggghts(const Options& o) {
     const double tz = -tq->second[2];
     const dem::DrumState drum{omega, angle0 + omega * (t - t0), tz, tz * omega};
     rec.add(dem::sample_probes(frame, counts, contacts2 / 2 + wall, t, run->probes(), drum),
-            total_mass(frame));
+            total_mass(frame), tz * omega);
   }
   if (rec.count() != plan.total_samples) {
     fail(std::to_string(rec.count()) + " frames after step 0, expected " +
