@@ -9,6 +9,7 @@ the per-sample difference (the method of include/sagmill/dem/measure/batch_means
 batches, redone here on the two CSV series). Prints Markdown.
 
     scripts/bench/physics_table.py OUT
+    scripts/bench/physics_table.py --series OUT/w1.5-none   # 0.5-s means of both series
 """
 import csv
 import json
@@ -54,7 +55,35 @@ def fmt(m, se, d):
     return f"{m:.{d}f} ± {se:.{d}f}"
 
 
+def series(case_dir):
+    """0.5-s means of kinetic energy, power, NZ and the centre-of-mass angle of both codes
+    from the start of the handover: the slow slosh of the charge, and whether both codes
+    follow it in phase."""
+    cols = [("kinetic_energy_j", 1e-3, "KE (kJ)"), ("power_w", 1e-3, "power (kW)"),
+            ("nz_all", 1.0, "NZ"), ("com_angle_deg", 1.0, "CoM angle (deg)")]
+    rows = {c: list(csv.DictReader(open(case_dir / f"{c}.csv"))) for c in ("sagmill", "liggghts")}
+    head = " | ".join(f"{lab} sagmill | {lab} LIGGGHTS" for _, _, lab in cols)
+    print(f"| t (s) | {head} |")
+    print("|---" * (1 + 2 * len(cols)) + "|")
+    n = min(len(rows["sagmill"]), len(rows["liggghts"]))
+    t0 = float(rows["sagmill"][0]["t_s"])
+    k = 0
+    while k < n:
+        t_from = float(rows["sagmill"][k]["t_s"])
+        block = [j for j in range(k, n) if float(rows["sagmill"][j]["t_s"]) < t_from + 0.5 - 1e-9]
+        cells = []
+        for key, scale, _ in cols:
+            for code in ("sagmill", "liggghts"):
+                v = [scale * float(rows[code][j][key]) for j in block]
+                cells.append(f"{sum(v) / len(v):.1f}")
+        print(f"| {t_from - t0:.1f}–{t_from - t0 + 0.5:.1f} | " + " | ".join(cells) + " |")
+        k = block[-1] + 1
+
+
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--series":
+        series(pathlib.Path(sys.argv[2]))
+        return
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     out = pathlib.Path(sys.argv[1])
