@@ -20,6 +20,13 @@ function(sagmill_add_module name)
     PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:sagmill_build_flags>)
   if(SAGMILL_CONSUMER_LINK_OPTIONS)
     target_link_options(${target} INTERFACE ${SAGMILL_CONSUMER_LINK_OPTIONS})
+    # An outside project must also compile with them: header code (Eigen's allocator among
+    # it) is built one way under a sanitizer and another without, and a library object and a
+    # consumer object that disagree free each other's memory wrongly (the build tree's own
+    # targets have them already, from sagmill_build_flags).
+    foreach(option IN LISTS SAGMILL_CONSUMER_LINK_OPTIONS)
+      target_compile_options(${target} INTERFACE $<INSTALL_INTERFACE:${option}>)
+    endforeach()
   endif()
   install(TARGETS ${target} EXPORT sagmillTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

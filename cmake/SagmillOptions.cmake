@@ -30,8 +30,9 @@ if(SAGMILL_SANITIZE)
   endif()
   target_compile_options(sagmill_build_flags INTERFACE ${_san} -fno-omit-frame-pointer -g)
   target_link_options(sagmill_build_flags INTERFACE ${_san})
-  # An instrumented library needs the sanitizer runtime in whatever links it, including an
-  # outside project using the installed package (sagmill_add_module exports these).
+  # An instrumented library needs the sanitizer runtime in whatever links it, and the same
+  # flags in whatever compiles against its headers, including an outside project using the
+  # installed package (sagmill_add_module exports these).
   set(SAGMILL_CONSUMER_LINK_OPTIONS ${_san})
 endif()
 if(SAGMILL_FUZZ)
