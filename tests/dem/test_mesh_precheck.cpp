@@ -280,6 +280,29 @@ TEST(MeshPrecheck, TextShapesAssimpMisreadsAreRefused) {
   expect_has(memory_error("solid " + std::string(1100, 'n') + "\n", "stl"),
              "a word longer than 1000 bytes");
   expect_has(memory_error(facet + "vertex 1 nan 0\n", "stl"), "'nan' is not a number");
+  // Found by fuzz_mesh in CI (a leak under AddressSanitizer, seeds
+  // tests/fuzz/mesh/regress-stl-line-end-in-*.stl): assimp 5.2 reads a normal's or a vertex's
+  // numbers across blanks but not across a line end, so it drops the normal or throws, and
+  // leaks the mesh either way.
+  const std::string tail = "endloop\nendfacet\nendsolid t\n";
+  const std::string verts = "vertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n";
+  expect_has(memory_error("solid t\nfacet \nnormal 0 0 1\nouter loop\n" + verts + tail, "stl"),
+             "ASCII STL line 3: a line end inside 'facet normal' before 'normal'");
+  expect_has(memory_error("solid t\nfacet normal 0 0\n1\nouter loop\n" + verts + tail, "stl"),
+             "a line end inside 'facet normal' before '1'");
+  expect_has(memory_error(facet + "vertex 1 0\n0\nvertex 0 1 0\n" + tail, "stl"),
+             "ASCII STL line 6: a line end inside 'vertex' before '0'");
+  expect_has(memory_error(facet + "vertex \r1 0 0\nvertex 0 1 0\n" + tail, "stl"),
+             "a line end inside 'vertex' before '1'");
+  // Blanks of any kind between them, and CRLF or CR line ends elsewhere, are fine.
+  MeshImportOptions open;
+  open.limits.require_closed = false;
+  EXPECT_EQ(import_mesh_from_memory("solid t\r\nfacet  normal\t0 0 1\r\n outer\r\nloop\r\n"
+                                    "vertex 0 0 0\rvertex 1\t\t0 0\nvertex 0 1 0\n" +
+                                        tail,
+                                    "stl", open)
+                .num_triangles(),
+            1u);
   // Parts assimp makes a mesh and a node of (about 2 KiB for a 4-byte line) are capped.
   std::string objects;
   for (std::uint64_t i = 0; i <= kMeshMaxParts; ++i)

@@ -233,10 +233,8 @@ MeshInputSurvey check_stl(Reader& r, u64 bytes, const MeshImportOptions& o,
     newline_before = false;
     int c = get();
     for (; blank(c); c = get()) {
-      if (c == '\n') {
-        ++lineno;
-        newline_before = true;
-      }
+      if (c == '\n') ++lineno;
+      if (c == '\n' || c == '\r') newline_before = true;
     }
     for (; c >= 0 && !blank(c); c = get()) {
       if (c < 0x20 || c == 0x7f)
@@ -263,8 +261,16 @@ MeshInputSurvey check_stl(Reader& r, u64 bytes, const MeshImportOptions& o,
   auto expect = [&](const std::string& t, const char* want) {
     if (t != want) fail(std::string("expected '") + want + "', found '" + t.substr(0, 40) + "'");
   };
-  auto number = [&] {
+  // assimp 5.2 reads a facet's normal and a vertex's coordinates with blanks but no line
+  // end between them (SkipSpaces): a line end there drops the normal or throws, and it
+  // leaks on either (found by fuzz_mesh), so they must be on the line of their keyword.
+  auto on_the_line = [&](const std::string& t, const char* after) {
+    if (newline_before)
+      fail("a line end inside '" + std::string(after) + "' before '" + t.substr(0, 40) + "'");
+  };
+  auto number = [&](const char* after) {
     const std::string t = token();
+    on_the_line(t, after);
     if (!ply_real(t)) fail("'" + t.substr(0, 40) + "' is not a number");
   };
   u64 facets = 0, solids = 0;
@@ -277,13 +283,15 @@ MeshInputSurvey check_stl(Reader& r, u64 bytes, const MeshImportOptions& o,
     }
     t = rest_of_line();
     while (t == "facet") {
-      expect(token(), "normal");
-      number(), number(), number();
+      t = token();
+      on_the_line(t, "facet normal");
+      expect(t, "normal");
+      number("facet normal"), number("facet normal"), number("facet normal");
       expect(token(), "outer");
       expect(token(), "loop");
       for (int k = 0; k < 3; ++k) {
         expect(token(), "vertex");
-        number(), number(), number();
+        number("vertex"), number("vertex"), number("vertex");
       }
       expect(token(), "endloop");
       expect(token(), "endfacet");
