@@ -472,6 +472,11 @@ class Run {
         {"fill",
          {{"method", fr.method},
           {"ore_count", fr.ore_count},
+          {"ore_size_range_mm",
+           {1e3 * s_.mill.charge.ore_diameter_m, 1e3 * s_.mill.charge.largest_ore_diameter_m()}},
+          {"ore_size_exponent", s_.mill.charge.ore_polydisperse()
+                                    ? nlohmann::json(s_.mill.charge.ore_size_exponent)
+                                    : nlohmann::json(nullptr)},
           {"ball_count", fr.ball_count},
           {"inserted", fr.inserted},
           {"full_drum_ore_count", fr.full_ore_count},

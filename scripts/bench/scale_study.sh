@@ -9,8 +9,14 @@
 # resident memory of each timed process is recorded (GNU time). Prints a table of medians:
 # particle-steps/s, ns per particle-step, the peak memory and its growth per particle.
 #
+# With --ore-sizes "A B" the ore has a size distribution from A to B mm instead (docs/drum.md
+# §10, Schuhmann modulus --ore-exponent, default 1) and the drum's length is scaled by the
+# distribution's mean sphere volume against a 75 mm sphere's, so that the solid fill per
+# metre stays the default's.
+#
 #   scripts/bench/scale_study.sh [--counts "10000 30000 100000 250000"] [--runs 3]
-#       [--steps 300] [--spinup 1] [--out out/scale] [--build build]
+#       [--steps 300] [--spinup 1] [--ore-sizes "50 100"] [--ore-exponent 1]
+#       [--out out/scale] [--build build]
 #
 # Needs a build with -DSAGMILL_BUILD_BENCHMARKS=ON and an otherwise idle machine.
 set -euo pipefail
@@ -21,6 +27,8 @@ steps=300
 spinup=1
 out="$here/out/scale"
 build="$here/build"
+ore_sizes=""
+ore_exponent=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --counts) counts="$2"; shift 2 ;;
@@ -29,17 +37,31 @@ while [[ $# -gt 0 ]]; do
     --spinup) spinup="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --build) build="$2"; shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    --ore-sizes) ore_sizes="$2"; shift 2 ;;
+    --ore-exponent) ore_exponent="$2"; shift 2 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "scale_study.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
 tool="$build/tests/bench/bench_side_by_side"
 [[ -x "$tool" ]] || { echo "scale_study.sh: $tool missing (build with -DSAGMILL_BUILD_BENCHMARKS=ON)" >&2; exit 2; }
+# The drum length per 10,000 spheres: 4 m for 75 mm ore; for a distribution on [a, b] mm of
+# modulus m, 4 m × E[d³] / 75³, with E[d³] = ∫ d^(m−1) / ∫ d^(m−4) over [a, b].
+length_per_10k=4.0
+ore_lines=""
+if [[ -n "$ore_sizes" ]]; then
+  read -r ore_min ore_max <<< "$ore_sizes"
+  length_per_10k=$(awk -v a="$ore_min" -v b="$ore_max" -v m="$ore_exponent" 'BEGIN{
+    num = (b^m - a^m) / m
+    den = (m == 3) ? log(b / a) : (b^(m - 3) - a^(m - 3)) / (m - 3)
+    printf "%.6g", 4.0 * (num / den) / 75^3 }')
+  ore_lines="ore_size_mm = $ore_min\\nore_size_max_mm = $ore_max\\nore_size_exponent = $ore_exponent"
+fi
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
 raw="$out/raw.txt"
 {
-  echo "# scale_study.sh $(date -u +%FT%TZ) counts='$counts' runs=$runs steps=$steps spinup=$spinup"
+  echo "# scale_study.sh $(date -u +%FT%TZ) counts='$counts' runs=$runs steps=$steps spinup=$spinup ore_sizes='$ore_sizes' ore_exponent=$ore_exponent length_per_10k=$length_per_10k"
   echo "# host: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | xargs)"
 } > "$raw.tmp"
 config_of() { echo "$out/drum-$1.toml"; }
@@ -47,10 +69,11 @@ opts_of() { echo "--speed 1.5 --rolling cdt --spinup $spinup --state $out/state-
 # The drums and their spun-up states first; then every timing round runs each N on 1 and 2
 # threads, so that the host's drift hits every N alike.
 for n in $counts; do
-  length=$(awk -v n="$n" 'BEGIN{printf "%.6g", 4.0 * n / 10000}')
-  axial=$(awk -v n="$n" 'BEGIN{a = int(16 * n / 10000 + 0.5); print (a < 1 ? 1 : a)}')
+  length=$(awk -v n="$n" -v l="$length_per_10k" 'BEGIN{printf "%.6g", l * n / 10000}')
+  axial=$(awk -v n="$n" -v l="$length_per_10k" 'BEGIN{a = int(4 * l * n / 10000 + 0.5); print (a < 1 ? 1 : a)}')
   sed -e "s/^length_m = .*/length_m = $length/" -e "s/^axial_segments = .*/axial_segments = $axial/" \
       -e "s/^ore_count = .*/ore_count = $n/" \
+      -e "${ore_lines:+s/^ore_size_mm = .*/$ore_lines/}" \
       -e "s|^materials_file = \"materials/|materials_file = \"$here/data/materials/|" \
       "$here/data/sag_dem.toml" > "$(config_of "$n")"
   # shellcheck disable=SC2046
@@ -59,7 +82,7 @@ for n in $counts; do
 done
 for ((r = 1; r <= runs; r++)); do
   for n in $counts; do
-    length=$(awk -v n="$n" 'BEGIN{printf "%.6g", 4.0 * n / 10000}')
+    length=$(awk -v n="$n" -v l="$length_per_10k" 'BEGIN{printf "%.6g", l * n / 10000}')
     for t in 1 2; do
       # shellcheck disable=SC2046
       line=$( { OMP_NUM_THREADS=$t /usr/bin/time -f "MAXRSS_KB %M" "$tool" time "$(config_of "$n")" \

@@ -103,6 +103,12 @@ SweepConfig read_sweep_config(const fs::path& path, const std::string& strategy_
     const io::Config base_cfg = io::Config::parse(c.base_text, base.string());
     const auto b = base_cfg.root();
     c.base_mill = dem::read_mill_spec(b, base.parent_path());
+    if (c.base_mill.charge.ore_polydisperse()) {
+      throw InputError(base.string() +
+                       ": [charge] ore_size_max_mm gives the ore a size distribution, but the "
+                       "sweep's particle size is one size per case ([sweep] sizes_mm); remove "
+                       "it from the base config");
+    }
     c.base_probes = dem::ProbeSettings::from_config(b.section("probes"));
     c.protocol = dem::RunProtocol::from_config(b);
     // The sweep writes no VTK, PNG or checkpoint of its own per run: [output] is read (so

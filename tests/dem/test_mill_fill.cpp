@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -115,6 +116,78 @@ TEST(MillFill, MixedChargeHasTheBallsAsked) {
   }
   EXPECT_EQ(balls, 12);
   EXPECT_EQ(m.fill_report().ball_count, 12u);
+}
+
+// The drawn sizes against the truncated Gates–Gaudin–Schuhmann distribution they are drawn
+// from: the mass fraction finer than d is (d^m − a^m) / (b^m − a^m), checked at three sizes
+// within 4 standard errors of a mass-weighted fraction of 40,000 draws.
+TEST(MillFill, OreSizesFollowTheSchuhmannDistribution) {
+  for (const double m : {0.5, 1.0, 3.0}) {
+    ChargeSpec q;
+    q.ore_count = 40000;
+    q.ore_diameter_m = 0.05;
+    q.ore_diameter_max_m = 0.1;
+    q.ore_size_exponent = m;
+    q.seed = 3;
+    const std::vector<double> d = ore_diameters(q);
+    ASSERT_EQ(d.size(), q.ore_count);
+    double total = 0.0;
+    for (const double di : d) {
+      ASSERT_GE(di, 0.05);
+      ASSERT_LE(di, 0.1);
+      total += di * di * di;
+    }
+    for (const double cut : {0.06, 0.075, 0.09}) {
+      double finer = 0.0, w2 = 0.0;
+      for (const double di : d) {
+        const double w = di * di * di / total;
+        w2 += w * w;
+        if (di < cut) finer += w;
+      }
+      const double expected =
+          (std::pow(cut, m) - std::pow(0.05, m)) / (std::pow(0.1, m) - std::pow(0.05, m));
+      // The standard error of a weighted fraction: sqrt(F (1 − F) Σ w²).
+      const double se = std::sqrt(expected * (1.0 - expected) * w2);
+      EXPECT_NEAR(finer, expected, 4.0 * se) << "m = " << m << ", d < " << cut;
+    }
+    EXPECT_EQ(ore_diameters(q), d);  // seeded
+    q.seed = 4;
+    EXPECT_NE(ore_diameters(q), d);
+  }
+  ChargeSpec one;
+  one.ore_count = 5;
+  EXPECT_EQ(ore_diameters(one), std::vector<double>(5, one.ore_diameter_m));
+}
+
+TEST(MillFill, ADistributedChargeFillsWithItsSizesAndTheSmallestSetsTheTimeStep) {
+  MillSpec s = test::small_mill(100);
+  s.charge.ore_diameter_m = 0.03;
+  s.charge.ore_diameter_max_m = 0.05;
+  s.charge.settle_max_time_s = 0.3;
+  Mill m(s);
+  m.fill();
+  const ParticleData& p = m.simulation().particles();
+  std::vector<double> d;
+  double solid = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    d.push_back(2.0 * p.radius[i]);
+    solid += kPi * std::pow(2.0 * p.radius[i], 3) / 6.0;
+  }
+  std::vector<double> drawn = ore_diameters(s.charge);
+  std::sort(d.begin(), d.end());
+  std::sort(drawn.begin(), drawn.end());
+  ASSERT_EQ(d.size(), drawn.size());
+  for (std::size_t k = 0; k < d.size(); ++k)
+    EXPECT_NEAR(d[k], drawn[k], 1e-15);
+  EXPECT_NEAR(m.fill_report().solid_volume_m3, solid, 1e-12);
+  expect_inside_and_apart(m);
+  // The Rayleigh time is the smallest sphere's: R sqrt(ρ/G) π / (0.1631 ν + 0.8766).
+  const Material& ore = m.simulation().materials()[m.ore_material()];
+  const double r_min = 0.5 * d.front();
+  EXPECT_NEAR(
+      m.simulation().rayleigh_time(),
+      kPi * r_min * std::sqrt(ore.density / ore.shear_modulus) / (0.1631 * ore.poisson + 0.8766),
+      1e-12);
 }
 
 TEST(MillFill, AtZeroSpeedThePowerIsZero) {

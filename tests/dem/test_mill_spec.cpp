@@ -58,6 +58,21 @@ TEST(MillSpec, ReadsUnitsAtTheBoundary) {
   EXPECT_DOUBLE_EQ(s.drum.diameter_m, 1.0);
 }
 
+TEST(MillSpec, ASizeDistributionIsReadInMillimetres) {
+  std::string text = kSmall;
+  text.replace(text.find("seed = 7\n"), 9,
+               "seed = 7\nore_size_max_mm = 60\nore_size_exponent = 0.5\n");
+  const MillSpec s = spec_from(text);
+  EXPECT_DOUBLE_EQ(s.charge.ore_diameter_m, 0.040);
+  EXPECT_DOUBLE_EQ(s.charge.ore_diameter_max_m, 0.060);
+  EXPECT_DOUBLE_EQ(s.charge.ore_size_exponent, 0.5);
+  EXPECT_TRUE(s.charge.ore_polydisperse());
+  EXPECT_DOUBLE_EQ(s.charge.largest_diameter_m(), 0.060);
+  const MillSpec one = spec_from(kSmall);
+  EXPECT_FALSE(one.charge.ore_polydisperse());
+  EXPECT_DOUBLE_EQ(one.charge.largest_diameter_m(), 0.040);
+}
+
 TEST(MillSpec, BadInputsAreRefused) {
   EXPECT_NE(error_of("[charge]\nore_count = -1\n").find("ore_count"), std::string::npos);
   EXPECT_NE(error_of("[charge]\nore_size_mm = 0\n").find("ore_size_mm"), std::string::npos);
@@ -67,6 +82,15 @@ TEST(MillSpec, BadInputsAreRefused) {
   EXPECT_NE(error_of("[drum]\nwall = \"sphere\"\n").find("wall"), std::string::npos);
   EXPECT_NE(error_of("[slice]\nperiodic = true\n").find("periodic"), std::string::npos);
   EXPECT_NE(error_of("[charge]\nsettle_ke_j_per_kg = 0\n").find("settle_ke"), std::string::npos);
+  EXPECT_NE(error_of("[charge]\nore_size_mm = 60\nore_size_max_mm = 60\n")
+                .find("the largest ore size (60 mm) must exceed ore_size_mm (60 mm)"),
+            std::string::npos);
+  EXPECT_NE(error_of("[charge]\nore_size_exponent = 2\n")
+                .find("ore_size_exponent shapes a size distribution: give ore_size_max_mm too"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("[charge]\nore_size_max_mm = 90\nore_size_exponent = 0\n").find("ore_size_exponent"),
+      std::string::npos);
   // A misspelt key is caught by reject_unknown_keys.
   EXPECT_NE(error_of("[charge]\nore_cout = 5\n").find("ore_cout"), std::string::npos);
 }

@@ -103,6 +103,26 @@ TEST(SweepZone, TheZoneFloorRisesAboveTheBedOfEveryCaseOfThePapersGrid) {
       1e-9);
 }
 
+// A sweep of one case in dir (sweep.toml over dem.toml, with a copy of the Table 1 materials)
+// on a Φ1 × 0.3 m drum; `drum` and `charge` are added to those sections. Returns the path of
+// the materials file copied.
+std::string write_small_sweep(const std::filesystem::path& dir, const std::string& drum,
+                              const std::string& charge) {
+  const std::string materials =
+      std::string(SAGMILL_TEST_SOURCE_DATA) + "/materials/paper-table1.toml";
+  io::write_file_atomically(dir / "materials.toml", io::read_file(materials));
+  io::write_file_atomically(dir / "dem.toml",
+                            "materials_file = \"materials.toml\"\n[drum]\ndiameter_m = 1.0\n"
+                            "length_m = 0.3\n[drum.lifters]\ncount = 6\nheight_m = 0.05\n"
+                            "top_width_m = 0.04\n" +
+                                drum + "[charge]\nore_count = 100\nore_size_mm = 40.0\n" + charge);
+  io::write_file_atomically(dir / "sweep.toml",
+                            "[dem]\nconfig = \"dem.toml\"\n[sweep.sizes_mm]\nvalues = [40.0]\n"
+                            "[sweep.numbers]\nvalues = [100]\n[sweep.speeds_rad_s]\n"
+                            "values = [3.0, 3.5, 4.0]\n");
+  return materials;
+}
+
 // The config hash covers what the runs read besides the configs: an edited materials file
 // or drum mesh makes another sweep (a journal of the old one is then refused).
 TEST(SweepPlan, TheConfigHashCoversTheMaterialsFileAndAnImportedMesh) {
@@ -121,17 +141,7 @@ TEST(SweepPlan, TheConfigHashCoversTheMaterialsFileAndAnImportedMesh) {
                     "test drum");
   };
   const std::string materials =
-      std::string(SAGMILL_TEST_SOURCE_DATA) + "/materials/paper-table1.toml";
-  io::write_file_atomically(dir / "materials.toml", io::read_file(materials));
-  io::write_file_atomically(dir / "dem.toml",
-                            "materials_file = \"materials.toml\"\n[drum]\ndiameter_m = 1.0\n"
-                            "length_m = 0.3\n[drum.lifters]\ncount = 6\nheight_m = 0.05\n"
-                            "top_width_m = 0.04\n[drum.mesh]\nfile = \"drum.stl\"\n"
-                            "[charge]\nore_count = 100\nore_size_mm = 40.0\n");
-  io::write_file_atomically(dir / "sweep.toml",
-                            "[dem]\nconfig = \"dem.toml\"\n[sweep.sizes_mm]\nvalues = [40.0]\n"
-                            "[sweep.numbers]\nvalues = [100]\n[sweep.speeds_rad_s]\n"
-                            "values = [3.0, 3.5, 4.0]\n");
+      write_small_sweep(dir.path(), "[drum.mesh]\nfile = \"drum.stl\"\n", "");
   write_mesh(0.05);
   const std::string h0 = read_sweep_config(dir / "sweep.toml").config_hash;
   EXPECT_EQ(read_sweep_config(dir / "sweep.toml").config_hash, h0);  // same inputs, same hash
@@ -141,6 +151,20 @@ TEST(SweepPlan, TheConfigHashCoversTheMaterialsFileAndAnImportedMesh) {
   io::write_file_atomically(dir / "materials.toml",
                             io::read_file(materials) + "\n# an edit that changes no value\n");
   EXPECT_NE(read_sweep_config(dir / "sweep.toml").config_hash, h1);
+}
+
+TEST(SweepPlan, ABaseChargeWithASizeDistributionIsRefused) {
+  test::TempDir dir;
+  (void)write_small_sweep(dir.path(), "", "ore_size_max_mm = 60.0\n");
+  try {
+    (void)read_sweep_config(dir / "sweep.toml");
+    FAIL() << "a distributed base charge was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ore_size_max_mm gives the ore a size distribution, but "
+                                         "the sweep's particle size is one size per case"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(SweepStrategies, CoarseSpeedsAreAnEvenSubsetWithBothEnds) {

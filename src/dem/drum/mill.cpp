@@ -41,6 +41,15 @@ void check_simulated(const MillSpec& spec, const ChargeSpec& q, const DrumParame
   if (q.ore_count > 0 && !(q.ore_diameter_m > 0.0 && std::isfinite(q.ore_diameter_m))) {
     throw InputError("mill: ore diameter must be positive and finite");
   }
+  if (q.ore_count > 0 && q.ore_diameter_max_m != 0.0 &&
+      !(q.ore_diameter_max_m > q.ore_diameter_m && std::isfinite(q.ore_diameter_max_m))) {
+    throw InputError(
+        "mill: the largest ore diameter of a size distribution must exceed the "
+        "smallest (ore_diameter_m) and be finite, or be 0 for ore of one size");
+  }
+  if (q.ore_polydisperse() && !(q.ore_size_exponent > 0.0 && q.ore_size_exponent <= 20.0)) {
+    throw InputError("mill: the ore size distribution's exponent must lie in (0, 20]");
+  }
   if (q.ball_count > 0 && !(q.ball_diameter_m > 0.0 && std::isfinite(q.ball_diameter_m))) {
     throw InputError("mill: ball diameter must be positive and finite");
   }

@@ -50,18 +50,43 @@ std::string pct(double f) {
   return s.str();
 }
 
+// The ore diameters of a size distribution, drawn by inverting the number distribution:
+// a truncated Gates–Gaudin–Schuhmann mass distribution F(d) ∝ d^m on [a, b] has number
+// density ∝ d^(m−1) / d³, so with k = m − 3 the number fraction finer than d is
+// (d^k − a^k) / (b^k − a^k) (log-uniform for k = 0). Its own random stream, seeded by the
+// charge's seed, so that the fill's stream (and a monodisperse charge's bits) are unchanged.
+std::vector<double> ore_size_distribution(const ChargeSpec& q) {
+  if (!q.ore_polydisperse()) return std::vector<double>(q.ore_count, q.ore_diameter_m);
+  SplitMix rng(q.seed ^ 0x6f72655f73697a65ull);  // "ore_size"
+  const double a = q.ore_diameter_m, b = q.ore_diameter_max_m, k = q.ore_size_exponent - 3.0;
+  std::vector<double> d(q.ore_count);
+  for (double& di : d) {
+    const double u = rng.uniform();
+    di = std::abs(k) < 1e-12
+             ? a * std::pow(b / a, u)
+             : std::pow(std::pow(a, k) + u * (std::pow(b, k) - std::pow(a, k)), 1.0 / k);
+    di = std::clamp(di, a, b);  // (rounding at the ends)
+  }
+  return d;
+}
+
 }  // namespace
 
+std::vector<double> ore_diameters(const ChargeSpec& q) {
+  return ore_size_distribution(q);
+}
+
 std::vector<double> Mill::charge_diameters() const {
-  std::vector<double> d(charge_.ore_count, charge_.ore_diameter_m);
+  std::vector<double> d = ore_diameters(charge_);
   d.insert(d.end(), charge_.ball_count, charge_.ball_diameter_m);
   return d;
 }
 
 void Mill::refuse(const std::string& why) const {
   std::ostringstream s;
-  s << "mill: the charge of " << charge_.ore_count << " ore × " << 1e3 * charge_.ore_diameter_m
-    << " mm and " << charge_.ball_count << " balls × " << 1e3 * charge_.ball_diameter_m << " mm"
+  s << "mill: the charge of " << charge_.ore_count << " ore × " << 1e3 * charge_.ore_diameter_m;
+  if (charge_.ore_polydisperse()) s << "–" << 1e3 * charge_.ore_diameter_max_m;
+  s << " mm and " << charge_.ball_count << " balls × " << 1e3 * charge_.ball_diameter_m << " mm"
     << (spec_.slice ? " (the slice's share)" : "") << " cannot fit: " << why << " (solid fill "
     << pct(report_.solid_fraction) << ", bulk fill " << pct(report_.bulk_fraction) << " of "
     << volume_ << " m³)";

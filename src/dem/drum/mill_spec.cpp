@@ -2,6 +2,7 @@
 // and what a slice simulates of it (simulated_drum, simulated_charge).
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "sagmill/dem/drum/mill.hpp"
@@ -13,11 +14,32 @@
 namespace sagmill::dem {
 namespace {
 
+std::string mm(double v) {
+  std::ostringstream s;
+  s << v << " mm";
+  return s.str();
+}
+
 // [charge] into s.charge and the ore and ball material names.
 void read_charge(const io::ConfigSection& c, MillSpec& s) {
   ChargeSpec& q = s.charge;
   q.ore_count = static_cast<std::size_t>(c.get_int("ore_count", 10000, 0, 10000000));
   q.ore_diameter_m = 1e-3 * c.get_double("ore_size_mm", 75.0, {0.0, 2000.0, true, false});
+  // A size distribution from ore_size_mm to ore_size_max_mm; 0 (default): one size.
+  const double max_mm = c.get_double("ore_size_max_mm", 0.0, {0.0, 2000.0});
+  q.ore_size_exponent =
+      c.get_double("ore_size_exponent", q.ore_size_exponent, {0.0, 20.0, true, false});
+  if (max_mm != 0.0) {
+    if (!(max_mm > 1e3 * q.ore_diameter_m)) {
+      throw InputError(c.where("ore_size_max_mm") + ": the largest ore size (" + mm(max_mm) +
+                       ") must exceed ore_size_mm (" + mm(1e3 * q.ore_diameter_m) +
+                       "), the smallest; leave it out (or 0) for ore of one size");
+    }
+    q.ore_diameter_max_m = 1e-3 * max_mm;
+  } else if (c.has("ore_size_exponent")) {
+    throw InputError(c.where("ore_size_exponent") +
+                     ": ore_size_exponent shapes a size distribution: give ore_size_max_mm too");
+  }
   q.ball_count = static_cast<std::size_t>(c.get_int("ball_count", 0, 0, 10000000));
   q.ball_diameter_m = 1e-3 * c.get_double("ball_size_mm", 100.0, {0.0, 2000.0, true, false});
   if (q.ore_count + q.ball_count == 0) {

@@ -48,10 +48,17 @@ inline SimulationSettings mill_simulation_defaults() {
   return s;
 }
 
-/// The charge: ore of one size plus an optional steel-ball charge.
+/// The charge: ore of one size or of a size distribution, plus an optional steel-ball charge.
 struct ChargeSpec {
   std::size_t ore_count = 10000;
-  double ore_diameter_m = 0.075;
+  double ore_diameter_m = 0.075;  ///< the ore's size, or the smallest of a distribution
+  /// A size distribution of the ore when larger than ore_diameter_m: each ore diameter is
+  /// drawn from a Gates–Gaudin–Schuhmann distribution truncated to [ore_diameter_m, this]
+  /// (mass fraction finer than d ∝ d^m − d_min^m, m = ore_size_exponent; m = 1: equal mass
+  /// in every diameter interval), seeded by `seed`. 0 (default): every ore sphere is
+  /// ore_diameter_m.
+  double ore_diameter_max_m = 0.0;
+  double ore_size_exponent = 1.0;  ///< the distribution's Schuhmann modulus m (> 0)
   /// Default: no balls (see docs/drum.md §10: steel's stiffness cuts the time step ~25×).
   std::size_t ball_count = 0;
   double ball_diameter_m = 0.1;
@@ -73,11 +80,22 @@ struct ChargeSpec {
   /// Minimum settling time before the energy test applies (s).
   double settle_min_time_s = 0.2;
 
+  /// True when the ore has a size distribution (ore_diameter_max_m > ore_diameter_m).
+  bool ore_polydisperse() const { return ore_diameter_max_m > ore_diameter_m; }
+  /// The largest ore diameter (m): ore_diameter_max_m for a distribution.
+  double largest_ore_diameter_m() const {
+    return ore_polydisperse() ? ore_diameter_max_m : ore_diameter_m;
+  }
   /// The largest diameter of the charge (m): of the ore or the balls, whichever there are.
   double largest_diameter_m() const {
-    return std::max(ore_count > 0 ? ore_diameter_m : 0.0, ball_count > 0 ? ball_diameter_m : 0.0);
+    return std::max(ore_count > 0 ? largest_ore_diameter_m() : 0.0,
+                    ball_count > 0 ? ball_diameter_m : 0.0);
   }
 };
+
+/// The ore diameters of the charge q (m), q.ore_count of them: all q.ore_diameter_m, or
+/// drawn from its size distribution (seeded by q.seed: the same q gives the same sizes).
+std::vector<double> ore_diameters(const ChargeSpec& q);
 
 struct MillSpec {
   DrumParameters drum;  ///< generator parameters (also used for the cylinder wall)
