@@ -3,7 +3,7 @@
 # the default drum and charge made longer in proportion to N (length 4 m × N / 10,000, the
 # axial mesh segments with it), so that the fill fraction, the charge's depth and motion
 # and the wall contacts per particle stay those of the default 10,000-particle case (the
-# config's limit of 100 m of drum makes 250,000 the largest count). For each N the drum is
+# config's limit of 1000 m of drum makes 2.5 million the largest count). For each N the drum is
 # filled and spun up once (--spinup s at 1.5 rad/s, checkpointed); then each of --runs
 # rounds times --steps steps of every N on 1 and on 2 threads, interleaved; the peak
 # resident memory of each timed process is recorded (GNU time). Prints a table of medians:
@@ -16,7 +16,9 @@
 #
 #   scripts/bench/scale_study.sh [--counts "10000 30000 100000 250000"] [--runs 3]
 #       [--steps 300] [--spinup 1] [--ore-sizes "50 100"] [--ore-exponent 1]
-#       [--out out/scale] [--build build]
+#       [--prep-threads 2] [--out out/scale] [--build build]
+#
+# --runs 0 only makes the drums and their spun-up states (which need no quiet machine).
 #
 # Needs a build with -DSAGMILL_BUILD_BENCHMARKS=ON and an otherwise idle machine.
 set -euo pipefail
@@ -29,6 +31,7 @@ out="$here/out/scale"
 build="$here/build"
 ore_sizes=""
 ore_exponent=1
+prep_threads=2
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --counts) counts="$2"; shift 2 ;;
@@ -39,7 +42,8 @@ while [[ $# -gt 0 ]]; do
     --build) build="$2"; shift 2 ;;
     --ore-sizes) ore_sizes="$2"; shift 2 ;;
     --ore-exponent) ore_exponent="$2"; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    --prep-threads) prep_threads="$2"; shift 2 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "scale_study.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -78,8 +82,13 @@ for n in $counts; do
       "$here/data/sag_dem.toml" > "$(config_of "$n")"
   # shellcheck disable=SC2046
   [[ -f "$out/state-$n.sgck" ]] ||
-    OMP_NUM_THREADS=2 "$tool" time "$(config_of "$n")" $(opts_of "$n") --steps 1 > /dev/null
+    OMP_NUM_THREADS=$prep_threads "$tool" time "$(config_of "$n")" $(opts_of "$n") --steps 1 > /dev/null
 done
+if ((runs == 0)); then
+  rm -f "$raw.tmp"
+  echo "scale_study.sh: drums and states ready in $out"
+  exit 0
+fi
 for ((r = 1; r <= runs; r++)); do
   for n in $counts; do
     length=$(awk -v n="$n" -v l="$length_per_10k" 'BEGIN{printf "%.6g", l * n / 10000}')

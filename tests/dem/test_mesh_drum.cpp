@@ -203,6 +203,18 @@ TEST(DrumMesh, ConfigTyposAndBadValuesAreReported) {
   EXPECT_THROW(bad.reject_unknown_keys(), InputError);
   const io::Config neg = io::Config::parse("[drum]\ndiameter_m = -6\n", "neg.toml");
   EXPECT_THROW(DrumParameters::from_config(neg.root().section("drum")), InputError);
+  const io::Config longer = io::Config::parse("[drum]\nlength_m = 400\n", "long.toml");
+  EXPECT_EQ(DrumParameters::from_config(longer.root().section("drum")).length_m, 400.0);
+  const io::Config too_long = io::Config::parse("[drum]\nlength_m = 1000.5\n", "long.toml");
+  EXPECT_THROW(DrumParameters::from_config(too_long.root().section("drum")), InputError);
+  DrumParameters p;
+  p.length_m = 1001.0;
+  EXPECT_THROW(p.validate("p"), InputError);
+  // A drum that long is its own mesh's size: the generator's mesh passes the mesh checks.
+  p.length_m = 400.0;
+  p.shell_segments = 48;
+  p.axial_segments = 2;
+  EXPECT_NEAR(generate_drum_mesh(p).bounds().extent().z, 400.0, 1e-9);
 }
 
 TEST(DrumMesh, FillFractionOfThePaperCharges) {

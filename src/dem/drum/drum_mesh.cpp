@@ -105,7 +105,9 @@ std::vector<std::array<std::uint32_t, 3>> ear_clip(const std::vector<ProfilePoin
 DrumParameters DrumParameters::from_config(const io::ConfigSection& drum) {
   DrumParameters p;
   p.diameter_m = drum.get_double("diameter_m", p.diameter_m, {0.0, 100.0, true, false});
-  p.length_m = drum.get_double("length_m", p.length_m, {0.0, 100.0, true, false});
+  // A drum longer than any mill (up to 1 km) is allowed: the scale benchmarks lengthen the
+  // default drum in proportion to the particle count (scripts/bench/scale_study.sh).
+  p.length_m = drum.get_double("length_m", p.length_m, {0.0, kDrumMaxLength_m, true, false});
   p.shell_segments = static_cast<int>(drum.get_int("shell_segments", p.shell_segments, 8, 100000));
   p.axial_segments = static_cast<int>(drum.get_int("axial_segments", p.axial_segments, 1, 10000));
   p.end_walls = drum.get_bool("end_walls", p.end_walls);
@@ -127,7 +129,7 @@ void DrumParameters::validate(std::string_view source) const {
   const std::string src(source);
   auto fail = [&](const std::string& what) { throw InputError(src + ": " + what); };
   if (!(diameter_m > 0.0 && diameter_m <= 100.0)) fail("diameter_m must be in (0, 100] m");
-  if (!(length_m > 0.0 && length_m <= 100.0)) fail("length_m must be in (0, 100] m");
+  if (!(length_m > 0.0 && length_m <= kDrumMaxLength_m)) fail("length_m must be in (0, 1000] m");
   if (shell_segments < 8) fail("shell_segments must be at least 8");
   if (axial_segments < 1) fail("axial_segments must be at least 1");
   if (!(axial_overhang_m >= 0.0 && axial_overhang_m <= 10.0)) {
@@ -273,6 +275,7 @@ TriangleMesh generate_drum_mesh(const DrumParameters& p) {
   TriangleMesh mesh(std::move(v), std::move(t), "drum generator");
   MeshLimits limits;
   limits.require_closed = p.end_walls;
+  limits.max_extent_m = std::max(limits.max_extent_m, kDrumMaxLength_m);  // a long drum's own
   validate_mesh(mesh, limits, "drum generator");
   return mesh;
 }

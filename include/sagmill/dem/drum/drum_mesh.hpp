@@ -32,6 +32,9 @@ struct LifterParameters {
   double phase_deg = 0.0;        ///< angle of lifter 0 from +x
 };
 
+/// The longest drum accepted (m): a guard against a mistyped length, not a mill's size.
+inline constexpr double kDrumMaxLength_m = 1000.0;
+
 struct DrumParameters {
   double diameter_m = 6.0;   ///< inner shell diameter (liner surface between lifters)
   double length_m = 4.0;     ///< inner length between the end walls
