@@ -50,12 +50,14 @@ std::string pct(double f) {
   return s.str();
 }
 
+}  // namespace
+
 // The ore diameters of a size distribution, drawn by inverting the number distribution:
 // a truncated Gates–Gaudin–Schuhmann mass distribution F(d) ∝ d^m on [a, b] has number
 // density ∝ d^(m−1) / d³, so with k = m − 3 the number fraction finer than d is
 // (d^k − a^k) / (b^k − a^k) (log-uniform for k = 0). Its own random stream, seeded by the
 // charge's seed, so that the fill's stream (and a monodisperse charge's bits) are unchanged.
-std::vector<double> ore_size_distribution(const ChargeSpec& q) {
+std::vector<double> ore_diameters(const ChargeSpec& q) {
   if (!q.ore_polydisperse()) return std::vector<double>(q.ore_count, q.ore_diameter_m);
   SplitMix rng(q.seed ^ 0x6f72655f73697a65ull);  // "ore_size"
   const double a = q.ore_diameter_m, b = q.ore_diameter_max_m, k = q.ore_size_exponent - 3.0;
@@ -68,12 +70,6 @@ std::vector<double> ore_size_distribution(const ChargeSpec& q) {
     di = std::clamp(di, a, b);  // (rounding at the ends)
   }
   return d;
-}
-
-}  // namespace
-
-std::vector<double> ore_diameters(const ChargeSpec& q) {
-  return ore_size_distribution(q);
 }
 
 std::vector<double> Mill::charge_diameters() const {
