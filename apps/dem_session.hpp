@@ -638,6 +638,8 @@ class Run {
         {"note", "wall-clock seconds of this session's rotation, by pass (docs/performance.md)"},
         {"engine_kick_drift_s", now.kick_drift_s - t0.kick_drift_s},
         {"engine_rebuild_s", now.rebuild_s - t0.rebuild_s},
+        {"engine_rebuild_list_s", now.rebuild_list_s - t0.rebuild_list_s},
+        {"engine_rebuild_walls_s", now.rebuild_walls_s - t0.rebuild_walls_s},
         {"engine_pair_s", now.pair_s - t0.pair_s},
         {"engine_wall_s", now.wall_s - t0.wall_s},
         {"engine_bookkeeping_s", now.bookkeeping_s - t0.bookkeeping_s},

@@ -60,6 +60,8 @@ runs = [dict(f.split("=", 1) for f in l.split()[1:] if "=" in f)
 keys = [("engine_pair_s", "pair pass (with the fused integration)"),
         ("engine_wall_s", "gather: wall (mesh) contacts, sums"),
         ("engine_rebuild_s", "rebuild: neighbour list, mesh caches"),
+        ("engine_rebuild_list_s", "… of which the neighbour list"),
+        ("engine_rebuild_walls_s", "… of which the walls' caches"),
         ("engine_bookkeeping_s", "bookkeeping"),
         ("sampling_s", "sampling (probes, impacts, steady state)"),
         ("vtk_s", "VTK frames")]
@@ -69,7 +71,8 @@ def med(t, get):
     return statistics.median(get(r) for r in runs if r["threads"] == t)
 print("| pass | 1 thread (s) | 2 threads (s) | 1→2 |")
 print("|---|---|---|---|")
-rows = [(label, lambda r, k=k: summary(r)["profile"][k]) for k, label in keys]
+# (.get: a summary of a build before the rebuild's parts were timed has no such key.)
+rows = [(label, lambda r, k=k: summary(r)["profile"].get(k, 0.0)) for k, label in keys]
 rows += [("rotation, total", lambda r: summary(r)["rotate_wall_s"]),
          ("fill", lambda r: summary(r)["fill_wall_s"]),
          ("whole process (GNU time)", lambda r: float(r["wall_s"]))]

@@ -29,6 +29,7 @@
 #include "sagmill/dem/drum/mesh_drum_wall.hpp"
 #include "sagmill/dem/drum/mesh_io.hpp"
 #include "sagmill/dem/drum/mill.hpp"
+#include "sagmill/dem/engine/neighbor_list.hpp"
 #include "sagmill/io/checkpoint_file.hpp"
 
 namespace {
@@ -139,9 +140,24 @@ BENCHMARK(BM_SliceStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealT
 int run_state(const std::string& path, std::uint64_t steps) {
   Mill m(drum_spec());
   m.restore_state(sagmill::io::CheckpointFile::read(path));
+  const sagmill::dem::PhaseTimes pt0 = m.simulation().phase_times();
+  const auto bt0 = m.simulation().neighbor_list().build_times();
+  const std::size_t rebuilds0 = m.simulation().neighbor_rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
   m.advance(steps);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const sagmill::dem::PhaseTimes& pt = m.simulation().phase_times();
+  const auto& bt = m.simulation().neighbor_list().build_times();
+  std::printf(
+      "passes (s): pair %.3f, gather %.3f, rebuild %.3f (list %.3f: grid %.3f, search %.3f, "
+      "group %.3f, merge %.3f, reaction index %.3f; walls %.3f), other %.3f; %zu rebuilds\n",
+      pt.pair_s - pt0.pair_s, pt.wall_s - pt0.wall_s, pt.rebuild_s - pt0.rebuild_s,
+      pt.rebuild_list_s - pt0.rebuild_list_s, bt.grid_s - bt0.grid_s, bt.search_s - bt0.search_s,
+      bt.group_s - bt0.group_s, bt.merge_s - bt0.merge_s, bt.reaction_s - bt0.reaction_s,
+      pt.rebuild_walls_s - pt0.rebuild_walls_s,
+      (pt.kick_drift_s + pt.bookkeeping_s + pt.hook_s) -
+          (pt0.kick_drift_s + pt0.bookkeeping_s + pt0.hook_s),
+      m.simulation().neighbor_rebuilds() - rebuilds0);
   const ParticleData& p = m.simulation().particles();
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the bits of x, y, z, vx, vy, vz
   for (std::size_t i = 0; i < p.size(); ++i) {

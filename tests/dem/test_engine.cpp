@@ -436,6 +436,10 @@ TEST(PhaseTimes, PassesAddUpToTheTimeTheStepsTook) {
   EXPECT_GT(pt.pair_s - before.pair_s, 0.0);
   EXPECT_GT(pt.wall_s - before.wall_s, 0.0);
   EXPECT_GT(pt.hook_s, 0.0);
+  // The rebuild's parts are within it.
+  EXPECT_GE(pt.rebuild_list_s, 0.0);
+  EXPECT_GE(pt.rebuild_walls_s, 0.0);
+  EXPECT_LE(pt.rebuild_list_s + pt.rebuild_walls_s, pt.rebuild_s);
   EXPECT_LE(pt.total_s() - before.total_s(), elapsed);
   EXPECT_GT(pt.total_s() - before.total_s(), 0.5 * elapsed);
 }

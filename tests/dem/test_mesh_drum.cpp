@@ -210,6 +210,12 @@ TEST(DrumMesh, ConfigTyposAndBadValuesAreReported) {
   DrumParameters p;
   p.length_m = 1001.0;
   EXPECT_THROW(p.validate("p"), InputError);
+  // The message states the limit the check applies.
+  try {
+    p.validate("p");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(0, 1000] m"), std::string::npos) << e.what();
+  }
   // A drum that long is its own mesh's size: the generator's mesh passes the mesh checks.
   p.length_m = 400.0;
   p.shell_segments = 48;

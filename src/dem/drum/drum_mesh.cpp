@@ -129,7 +129,11 @@ void DrumParameters::validate(std::string_view source) const {
   const std::string src(source);
   auto fail = [&](const std::string& what) { throw InputError(src + ": " + what); };
   if (!(diameter_m > 0.0 && diameter_m <= 100.0)) fail("diameter_m must be in (0, 100] m");
-  if (!(length_m > 0.0 && length_m <= kDrumMaxLength_m)) fail("length_m must be in (0, 1000] m");
+  if (!(length_m > 0.0 && length_m <= kDrumMaxLength_m)) {
+    std::ostringstream limit;
+    limit << kDrumMaxLength_m;  // the limit as the constant says it, not a copy of it
+    fail("length_m must be in (0, " + limit.str() + "] m");
+  }
   if (shell_segments < 8) fail("shell_segments must be at least 8");
   if (axial_segments < 1) fail("axial_segments must be at least 1");
   if (!(axial_overhang_m >= 0.0 && axial_overhang_m <= 10.0)) {

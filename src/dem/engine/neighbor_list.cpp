@@ -1,5 +1,7 @@
 #include "sagmill/dem/engine/neighbor_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -82,6 +84,14 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     clear();
     return;
   }
+  double t = omp_get_wtime();
+  // Adds the seconds since t to `acc`; t becomes now.
+  const auto lap = [&t](double& acc) {
+    const double now = omp_get_wtime();
+    acc += now - t;
+    t = now;
+  };
+  BuildTimes& bt = build_times_;
   wrap_periodic(p);
   const Grid grid = make_grid(p, skin);
   bin(p, grid);
@@ -90,10 +100,15 @@ void NeighborList::build(ParticleData& p, double skin, bool reorder,
     reorder_morton(p, grid, order);
   }
   pack_cells(p);
+  lap(bt.grid_s);
   find_pairs(p, grid, skin);
+  lap(bt.search_s);
   group_by_owner(n);
+  lap(bt.group_s);
   merge_history(n, order, reorder ? old_ids_ : p.id);
+  lap(bt.merge_s);
   build_reaction_index();
+  lap(bt.reaction_s);
   if (!keep_build_buffers_) release_build_buffers();
   x0_ = p.x;
   y0_ = p.y;

@@ -23,11 +23,16 @@ double lap(double& acc, double t0) {
 }  // namespace
 
 void Simulation::Impl::rebuild(bool reorder) {
+  // Every rebuild is booked here (the first one, from initialize(), too), so that its parts
+  // below add up to no more than rebuild_s.
+  const double t_start = omp_get_wtime();
   sync_soa();
   // Frequent rebuilds keep the list's build buffers instead of allocating them anew.
   nl_.set_keep_build_buffers(step_ - step_at_last_rebuild_ < 20);
   step_at_last_rebuild_ = step_;
+  const double t_list = omp_get_wtime();
   nl_.build(p_, skin_, reorder, order_);
+  phase_times_.rebuild_list_s += omp_get_wtime() - t_list;
   if (!order_.empty()) {
     const std::size_t n = p_.size();
     for (std::size_t k = 0; k < n; ++k)
@@ -38,14 +43,17 @@ void Simulation::Impl::rebuild(bool reorder) {
   }
   // (Periodic z: the build wrapped positions, which the packed copies must see as well.)
   if (!order_.empty() || kpos_.size() != p_.size() || settings_.periodic_z.enabled) pack_all();
+  const double t_walls = omp_get_wtime();
   for (auto& w : walls_) {
     if (!order_.empty()) w->reorder(order_);
     w->rebuild(p_.size(), p_.x.data(), p_.y.data(), p_.z.data(), p_.radius.data(), skin_);
   }
   update_wall_reach();
+  phase_times_.rebuild_walls_s += omp_get_wtime() - t_walls;
   ++rebuilds_;
   ++rebuilds_since_reorder_;
   rebuild_requested_ = false;
+  phase_times_.rebuild_s += omp_get_wtime() - t_start;
 }
 
 void Simulation::Impl::pack_all() {
@@ -118,8 +126,8 @@ void Simulation::Impl::steps(std::uint64_t n) {
     if (rebuild_requested_ || wall_moved || moved2 > limit2) {
       const bool reorder =
           settings_.reorder_every > 0 && rebuilds_since_reorder_ >= settings_.reorder_every;
-      rebuild(reorder);
-      t0 = lap(pt.rebuild_s, t0);
+      rebuild(reorder);  // (books its own time)
+      t0 = omp_get_wtime();
     }
     // Second half: forces of the new state, kick; unless this is the last step, also the
     // next step's first kick and drift, so that step() always returns a synchronised state.

@@ -65,6 +65,18 @@ class NeighborList {
   /// Deterministic for any thread count.
   void build(ParticleData& p, double skin, bool reorder, std::vector<std::uint32_t>& order);
 
+  /// Wall-clock seconds of every build() so far, by step (timings only: a profile of the
+  /// rebuild without a profiler; bench_drum prints them).
+  struct BuildTimes {
+    double grid_s = 0.0;      ///< bounding box, binning, Morton reorder, packed cell copies
+    double search_s = 0.0;    ///< the cell search for pairs within the cut
+    double group_s = 0.0;     ///< the pairs grouped by owner (the list's offsets)
+    double merge_s = 0.0;     ///< each owner's partners sorted and their history carried over
+    double reaction_s = 0.0;  ///< the reaction index across blocks
+    double total_s() const { return grid_s + search_s + group_s + merge_s + reaction_s; }
+  };
+  const BuildTimes& build_times() const { return build_times_; }
+
   /// Recomputes the transposed index of the pairs across reaction blocks from offsets()
   /// and neighbors(), and clears the reactions (the end of build(); restore_state calls it
   /// so that the index always follows the current block rule, whatever code saved the
@@ -164,6 +176,7 @@ class NeighborList {
 
   bool rolling_history_ = false;
   bool keep_build_buffers_ = false;
+  BuildTimes build_times_;
   PeriodicZ periodic_z_;
   std::vector<std::uint32_t> offsets_;
   HugeVector<std::uint32_t> neighbors_;
