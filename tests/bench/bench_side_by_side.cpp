@@ -262,6 +262,77 @@ int time_steps(const Options& o) {
   return 0;
 }
 
+// Which contacts keep the particles out of free flight, per sample: the fractions of the
+// charge with no pair contact, with a wall contact, and with a wall contact only. Free
+// flight = no pair and no wall contact, so a free-flight difference between the codes
+// splits into the pair part (no_pair) and the wall part (wall_only).
+struct ContactSplit {
+  double no_pair_fraction = 0.0;
+  double wall_fraction = 0.0;
+  double wall_only_fraction = 0.0;
+};
+
+ContactSplit contact_split(const std::vector<std::uint32_t>& pair_counts,
+                           const std::vector<std::uint8_t>& touches_wall) {
+  ContactSplit c;
+  const std::size_t n = pair_counts.size();
+  if (n == 0) return c;
+  std::size_t no_pair = 0, wall = 0, wall_only = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    no_pair += pair_counts[i] == 0 ? 1 : 0;
+    wall += touches_wall[i] != 0 ? 1 : 0;
+    wall_only += pair_counts[i] == 0 && touches_wall[i] != 0 ? 1 : 0;
+  }
+  const auto f = [n](std::size_t k) { return static_cast<double>(k) / static_cast<double>(n); };
+  c.no_pair_fraction = f(no_pair);
+  c.wall_fraction = f(wall);
+  c.wall_only_fraction = f(wall_only);
+  return c;
+}
+
+// Pairs touching (|x_i - x_j| < r_i + r_j, the engine's test) per particle, from the
+// positions alone: a uniform grid of cells at least one largest diameter wide.
+std::vector<std::uint32_t> touching_pairs(const dem::ParticleData& p) {
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> count(n, 0);
+  if (n == 0) return count;
+  double rmax = 0.0, lo[3] = {p.x[0], p.y[0], p.z[0]};
+  for (std::size_t i = 0; i < n; ++i) {
+    rmax = std::max(rmax, p.radius[i]);
+    lo[0] = std::min(lo[0], p.x[i]), lo[1] = std::min(lo[1], p.y[i]),
+    lo[2] = std::min(lo[2], p.z[i]);
+  }
+  const double cell = 2.0 * rmax;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+  auto key = [](long a, long b, long c) {
+    return (static_cast<std::uint64_t>(a) << 42) ^ (static_cast<std::uint64_t>(b) << 21) ^
+           static_cast<std::uint64_t>(c);
+  };
+  std::vector<long> cx(n), cy(n), cz(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cx[i] = static_cast<long>((p.x[i] - lo[0]) / cell);
+    cy[i] = static_cast<long>((p.y[i] - lo[1]) / cell);
+    cz[i] = static_cast<long>((p.z[i] - lo[2]) / cell);
+    cells[key(cx[i], cy[i], cz[i])].push_back(static_cast<std::uint32_t>(i));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (long a = cx[i] - 1; a <= cx[i] + 1; ++a)
+      for (long b = cy[i] - 1; b <= cy[i] + 1; ++b)
+        for (long c = cz[i] - 1; c <= cz[i] + 1; ++c) {
+          if (a < 0 || b < 0 || c < 0) continue;
+          const auto it = cells.find(key(a, b, c));
+          if (it == cells.end()) continue;
+          for (const std::uint32_t j : it->second) {
+            if (j <= i) continue;
+            const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+            const double cut = p.radius[i] + p.radius[j];
+            if (dx * dx + dy * dy + dz * dz < cut * cut) ++count[i], ++count[j];
+          }
+        }
+  }
+  return count;
+}
+
 // The sampling both codes share: a sample every steps_per_sample steps (the config's
 // sample interval rounded to whole steps, as MillRun does), the first settle_samples
 // discarded, the next average_samples averaged.
@@ -299,18 +370,25 @@ class Recorder {
 
   // contact_power_w: Σ F·v_wall over the drum's contacts, the drive power without the
   // rolling couples on the drum (what LIGGGHTS' mesh/surface/stress torque holds).
-  void add(const dem::ProbeSample& s, double mass_kg, double contact_power_w) {
+  void add(const dem::ProbeSample& s, double mass_kg, double contact_power_w,
+           const ContactSplit& split) {
     ++count_;
     detector_.add(s.time_s, {s.kinetic_energy_j, s.drum.power_w});
     std::vector<double> row = s.values();
     row.push_back(mass_kg);
     row.push_back(contact_power_w);
+    row.push_back(split.no_pair_fraction);
+    row.push_back(split.wall_fraction);
+    row.push_back(split.wall_only_fraction);
     csv_rows_.push_back(row);
     if (count_ <= plan_.settle_samples) return;
     window_.add(s);
     band_.push_back(s.band_mass);
     mass_.push_back(mass_kg);
     contact_power_.push_back(contact_power_w);
+    no_pair_.push_back(split.no_pair_fraction);
+    wall_.push_back(split.wall_fraction);
+    wall_only_.push_back(split.wall_only_fraction);
   }
   std::size_t count() const { return count_; }
 
@@ -326,6 +404,9 @@ class Recorder {
     }
     q["mass_kg"] = stat(dem::batch_means(mass_));
     q["contact_power_w"] = stat(dem::batch_means(contact_power_));
+    q["no_pair_fraction"] = stat(dem::batch_means(no_pair_));
+    q["wall_fraction"] = stat(dem::batch_means(wall_));
+    q["wall_only_fraction"] = stat(dem::batch_means(wall_only_));
     // Shoulder and toe as sag_dem reports them (from the window's mean profile); their
     // error by the same batch means: the profile of each of 10 contiguous batches.
     const auto mean_angles =
@@ -374,7 +455,7 @@ class Recorder {
     const auto cols = dem::ProbeSample::columns();
     for (std::size_t c = 0; c < cols.size(); ++c)
       o << cols[c] << ',';
-    o << "mass_kg,contact_power_w\n";
+    o << "mass_kg,contact_power_w,no_pair_fraction,wall_fraction,wall_only_fraction\n";
     for (const auto& r : csv_rows_) {
       for (std::size_t c = 0; c < r.size(); ++c)
         o << (c ? "," : "") << r[c];
@@ -396,7 +477,7 @@ class Recorder {
   dem::ProbeAccumulator window_;
   dem::SteadyStateDetector detector_;
   std::vector<std::vector<double>> band_;
-  std::vector<double> mass_, contact_power_;
+  std::vector<double> mass_, contact_power_, no_pair_, wall_, wall_only_;
   std::vector<std::vector<double>> csv_rows_;
 };
 
@@ -441,7 +522,21 @@ int measure_sagmill(const Options& o) {
                               mill.drum_power_w()};
     dem::ProbeSample s = dem::sample_probes(sim, run->probes(), drum, counts);
     s.time_s = mill.time_s();
-    rec.add(s, total_mass(sim.particles()), mill.contact_power_w());
+    // The engine's per-particle count holds pairs and wall contacts; the pairs again from
+    // the positions (the engine's own test) tell them apart.
+    const std::vector<std::uint32_t> pairs = touching_pairs(sim.particles());
+    std::size_t pair_total = 0;
+    std::vector<std::uint8_t> wall(pairs.size(), 0);
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      pair_total += pairs[i];
+      wall[i] = counts[i] > pairs[i] ? 1 : 0;
+    }
+    if (pair_total / 2 != sim.pair_contact_count()) {
+      throw std::runtime_error("measure: " + std::to_string(pair_total / 2) +
+                               " touching pairs from the positions, the engine has " +
+                               std::to_string(sim.pair_contact_count()));
+    }
+    rec.add(s, total_mass(sim.particles()), mill.contact_power_w(), contact_split(pairs, wall));
   }
   write_result(o, rec,
                rec.result("sagmill", sim.contact_model().spec().rolling, mill.omega(),
@@ -509,6 +604,8 @@ int measure_liggghts(const Options& o) {
     }
     frame = dem::ParticleData{};
     counts.clear();
+    std::vector<std::uint32_t> pairs;
+    std::vector<std::uint8_t> walls;
     std::size_t contacts2 = 0, wall = 0;  // 2 × pair contacts, wall contacts
     for (std::size_t a = 0; a < n; ++a) {
       std::uint64_t id = 0;
@@ -523,6 +620,8 @@ int measure_liggghts(const Options& o) {
                       ref.inertia[r], ref.material[r], ref.id[r]);
       const bool touches_wall = f1 != 0.0 || f2 != 0.0 || f3 != 0.0;
       counts.push_back(static_cast<std::uint32_t>(std::lround(cn)) + (touches_wall ? 1u : 0u));
+      pairs.push_back(static_cast<std::uint32_t>(std::lround(cn)));
+      walls.push_back(touches_wall ? 1 : 0);
       contacts2 += static_cast<std::size_t>(std::lround(cn));
       wall += touches_wall ? 1 : 0;
     }
@@ -534,7 +633,7 @@ int measure_liggghts(const Options& o) {
     const double tz = -tq->second[2];
     const dem::DrumState drum{omega, angle0 + omega * (t - t0), tz, tz * omega};
     rec.add(dem::sample_probes(frame, counts, contacts2 / 2 + wall, t, run->probes(), drum),
-            total_mass(frame), tz * omega);
+            total_mass(frame), tz * omega, contact_split(pairs, walls));
   }
   if (rec.count() != plan.total_samples) {
     fail(std::to_string(rec.count()) + " frames after step 0, expected " +

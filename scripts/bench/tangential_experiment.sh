@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The test of a cause (docs/validation.md, "Free flight without rolling resistance"): does
+# LIGGGHTS 3.8's tangential law explain the free-flight difference between the two codes?
+# Builds sagmill with scripts/bench/patches/liggghts-tangential-history.patch applied (the
+# spring advanced, then projected onto the tangent plane; the spring alone capped at
+# mu |F_n|, with no dashpot while sliding and an uncapped dashpot otherwise: LIGGGHTS'
+# tangential_model_history.h) in a git worktree of HEAD, and runs the physics side by side
+# (scripts/bench/physics_side_by_side.sh) with that build. The engine of the repository is
+# not changed: the patch is an experiment only.
+#
+#   scripts/bench/tangential_experiment.sh [--out out/tangential] [physics_side_by_side.sh
+#       options, e.g. --speeds "1.5" --rolling none --settle 1 --average 4]
+#
+# The worktree and its build live in OUT/src and OUT/src/build; each case goes to
+# OUT/w<speed>-<rolling> as with physics_side_by_side.sh, and the table to OUT/table.md.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+out="$here/out/tangential"
+pass=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --out) out="$2"; shift 2 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    *) pass+=("$1"); shift ;;
+  esac
+done
+patch="$here/scripts/bench/patches/liggghts-tangential-history.patch"
+mkdir -p "$out"
+out="$(cd "$out" && pwd)"
+src="$out/src"
+if [[ ! -d "$src" ]]; then
+  git -C "$here" worktree add --detach "$src" HEAD
+  git -C "$src" apply "$patch"
+fi
+git -C "$src" apply --check -R "$patch" 2>/dev/null ||
+  { echo "tangential_experiment.sh: $src does not hold the patch; remove it and rerun" >&2; exit 2; }
+if [[ ! -x "$src/build/tests/bench/bench_side_by_side" ]]; then
+  launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  cmake -S "$src" -B "$src/build" -DCMAKE_BUILD_TYPE=Release -DSAGMILL_BUILD_TESTS=ON \
+    -DSAGMILL_BUILD_BENCHMARKS=ON -DSAGMILL_WITH_MPI=OFF "${launcher[@]}" > "$out/cmake.log"
+  cmake --build "$src/build" -j2 --target bench_side_by_side > "$out/build.log"
+fi
+# The cases run with the patched tool; the config and scripts are the repository's own.
+exec "$here/scripts/bench/physics_side_by_side.sh" --build "$src/build" --out "$out" "${pass[@]}"
