@@ -432,6 +432,31 @@ TEST(SagDem, MeshCommandWritesTheDefaultDrum) {
   EXPECT_NE(r.out.find("8160 triangles"), std::string::npos) << r.out;
 }
 
+// The configs docs/validation.md runs are valid as shipped, and the no-lifter drum is the
+// default drum's plain shell: no vertex inside the shell radius but on the end walls' fan.
+TEST(SagDem, TheValidationConfigsAreValidAndTheNoLifterDrumHasNoLifters) {
+  TempDir dir;
+  auto min_shell_radius = [&](const std::string& config) {
+    const fs::path obj = dir / (fs::path(config).stem().string() + ".obj");
+    const auto r = run_command(dem("mesh " + data_path(config) + " --out " + obj.string()));
+    EXPECT_EQ(r.exit_code, 0) << config << ": " << r.err;
+    std::ifstream in(obj);
+    std::string tag;
+    double x = 0, y = 0, z = 0, smallest = 1e9;
+    std::string line;
+    while (std::getline(in, line)) {
+      std::istringstream l(line);
+      if (!(l >> tag) || tag != "v" || !(l >> x >> y >> z)) continue;
+      const double rho = std::hypot(x, y);
+      if (rho > 1.0) smallest = std::min(smallest, rho);  // the shell and lifters, not the fan
+    }
+    return smallest;
+  };
+  EXPECT_NEAR(min_shell_radius("validation/sag_dem-no-lifters.toml"), 3.0, 1e-9);
+  // The default drum's lifters stand 0.15 m off the shell (their tops' corners a little less).
+  EXPECT_LT(min_shell_radius("validation/sag_dem-no-liner-rolling.toml"), 2.9);
+}
+
 TEST(SagDem, VtkFramesAndSnapshotAreWritten) {
   TempDir dir;
   const fs::path cfg = dir / "c.toml";
