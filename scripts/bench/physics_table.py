@@ -10,6 +10,7 @@ batches, redone here on the two CSV series). Prints Markdown.
 
     scripts/bench/physics_table.py OUT
     scripts/bench/physics_table.py --series OUT/w1.5-none   # 0.5-s means of both series
+    scripts/bench/physics_table.py --wall-places OUT/w1.5-none   # where the wall contacts are
 """
 import csv
 import json
@@ -83,9 +84,40 @@ def series(case_dir):
         k = block[-1] + 1
 
 
+def wall_places(case_dir):
+    """Where each code's wall contacts are: the fraction of the charge touching the mesh near
+    an end wall, and elsewhere by distance from the axis (bench_side_by_side's place bins),
+    with the paired difference of the window's series."""
+    a = json.loads((case_dir / "sagmill.json").read_text())
+    b = json.loads((case_dir / "liggghts.json").read_text())
+    pa, pb = a["probes"]["wall_by_place"], b["probes"]["wall_by_place"]
+    step, bins = pa["rho_bin_m"], pa["rho_bins"]
+    radius = pa["shell_radius_m"]
+    ra = window_series(case_dir, "sagmill", a["average_from_s"])
+    rb = window_series(case_dir, "liggghts", b["average_from_s"])
+    n = min(len(ra), len(rb))
+    print("| where (wall contacts) | sagmill (% of charge) | LIGGGHTS (%) | paired difference | z_paired |")
+    print("|---|---|---|---|---|")
+    for k in range(bins + 1):
+        if k == 0:
+            where = f"within {pa['end_walls_within_radii']:g} radii of an end wall"
+        else:
+            lo = radius - (bins - (k - 1)) * step
+            where = f"rho {lo:.3f}–{lo + step:.3f} m"
+        ma, mb = 100 * pa["fractions"][k]["mean"], 100 * pb["fractions"][k]["mean"]
+        key = f"wall_place_{k}"
+        dk = [100 * (float(rb[j][key]) - float(ra[j][key])) for j in range(n)]
+        md, sd = batch_means(dk)
+        zp = f"{abs(md) / sd:.1f}" if sd > 0 else "—"
+        print(f"| {where} | {ma:.3f} | {mb:.3f} | {md:+.3f} ± {sd:.3f} | {zp} |")
+
+
 def main():
     if len(sys.argv) == 3 and sys.argv[1] == "--series":
         series(pathlib.Path(sys.argv[2]))
+        return
+    if len(sys.argv) == 3 and sys.argv[1] == "--wall-places":
+        wall_places(pathlib.Path(sys.argv[2]))
         return
     if len(sys.argv) != 2:
         sys.exit(__doc__)

@@ -266,17 +266,47 @@ int time_steps(const Options& o) {
 // charge with no pair contact, with a wall contact, and with a wall contact only. Free
 // flight = no pair and no wall contact, so a free-flight difference between the codes
 // splits into the pair part (no_pair) and the wall part (wall_only).
+// Where the wall contacts are: `wall_by_place[0]` the fraction of the charge touching the
+// mesh within 2 radii of an end wall; bin k >= 1 the others by their distance from the axis,
+// kPlaceBins bins of kPlaceStep_m up to the shell radius (the lifters' tops in the first
+// bins, their faces between, the shell in the last).
+constexpr std::size_t kPlaceBins = 15;
+constexpr double kPlaceStep_m = 0.015;
+
 struct ContactSplit {
   double no_pair_fraction = 0.0;
   double wall_fraction = 0.0;
   double wall_only_fraction = 0.0;
+  std::vector<double> wall_by_place;
+  double shell_radius_m = 0.0;
+};
+
+// The drum the places are measured in: its length (end walls at z = 0 and L) and radius.
+struct DrumPlaces {
+  double length_m = 0.0;
+  double radius_m = 0.0;
 };
 
 ContactSplit contact_split(const std::vector<std::uint32_t>& pair_counts,
-                           const std::vector<std::uint8_t>& touches_wall) {
+                           const std::vector<std::uint8_t>& touches_wall,
+                           const dem::ParticleData& p, const DrumPlaces& drum) {
   ContactSplit c;
   const std::size_t n = pair_counts.size();
+  c.wall_by_place.assign(kPlaceBins + 1, 0.0);
+  c.shell_radius_m = drum.radius_m;
   if (n == 0) return c;
+  const double inner = drum.radius_m - static_cast<double>(kPlaceBins) * kPlaceStep_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (touches_wall[i] == 0) continue;
+    std::size_t bin = 0;
+    const double r2 = 2.0 * p.radius[i];
+    if (p.z[i] > r2 && p.z[i] < drum.length_m - r2) {
+      const double rho = std::hypot(p.x[i], p.y[i]);
+      const double k = std::floor((rho - inner) / kPlaceStep_m);
+      bin = 1 + static_cast<std::size_t>(std::clamp(k, 0.0, static_cast<double>(kPlaceBins - 1)));
+    }
+    c.wall_by_place[bin] += 1.0 / static_cast<double>(n);
+  }
   std::size_t no_pair = 0, wall = 0, wall_only = 0;
   for (std::size_t i = 0; i < n; ++i) {
     no_pair += pair_counts[i] == 0 ? 1 : 0;
@@ -380,6 +410,8 @@ class Recorder {
     row.push_back(split.no_pair_fraction);
     row.push_back(split.wall_fraction);
     row.push_back(split.wall_only_fraction);
+    for (const double f : split.wall_by_place)
+      row.push_back(f);
     csv_rows_.push_back(row);
     if (count_ <= plan_.settle_samples) return;
     window_.add(s);
@@ -389,6 +421,10 @@ class Recorder {
     no_pair_.push_back(split.no_pair_fraction);
     wall_.push_back(split.wall_fraction);
     wall_only_.push_back(split.wall_only_fraction);
+    shell_radius_ = split.shell_radius_m;
+    if (place_.size() < split.wall_by_place.size()) place_.resize(split.wall_by_place.size());
+    for (std::size_t b = 0; b < split.wall_by_place.size(); ++b)
+      place_[b].push_back(split.wall_by_place[b]);
   }
   std::size_t count() const { return count_; }
 
@@ -407,6 +443,14 @@ class Recorder {
     q["no_pair_fraction"] = stat(dem::batch_means(no_pair_));
     q["wall_fraction"] = stat(dem::batch_means(wall_));
     q["wall_only_fraction"] = stat(dem::batch_means(wall_only_));
+    nlohmann::json places = nlohmann::json::array();
+    for (const auto& series : place_)
+      places.push_back(stat(dem::batch_means(series)));
+    q["wall_by_place"] = {{"end_walls_within_radii", 2.0},
+                          {"rho_bin_m", kPlaceStep_m},
+                          {"rho_bins", kPlaceBins},
+                          {"shell_radius_m", shell_radius_},
+                          {"fractions", places}};
     // Shoulder and toe as sag_dem reports them (from the window's mean profile); their
     // error by the same batch means: the profile of each of 10 contiguous batches.
     const auto mean_angles =
@@ -455,7 +499,10 @@ class Recorder {
     const auto cols = dem::ProbeSample::columns();
     for (std::size_t c = 0; c < cols.size(); ++c)
       o << cols[c] << ',';
-    o << "mass_kg,contact_power_w,no_pair_fraction,wall_fraction,wall_only_fraction\n";
+    o << "mass_kg,contact_power_w,no_pair_fraction,wall_fraction,wall_only_fraction";
+    for (std::size_t b = 0; b <= kPlaceBins; ++b)
+      o << ",wall_place_" << b;
+    o << '\n';
     for (const auto& r : csv_rows_) {
       for (std::size_t c = 0; c < r.size(); ++c)
         o << (c ? "," : "") << r[c];
@@ -478,6 +525,8 @@ class Recorder {
   dem::SteadyStateDetector detector_;
   std::vector<std::vector<double>> band_;
   std::vector<double> mass_, contact_power_, no_pair_, wall_, wall_only_;
+  std::vector<std::vector<double>> place_;  // per place bin, the window's series
+  double shell_radius_ = 0.0;
   std::vector<std::vector<double>> csv_rows_;
 };
 
@@ -536,7 +585,9 @@ int measure_sagmill(const Options& o) {
                                " touching pairs from the positions, the engine has " +
                                std::to_string(sim.pair_contact_count()));
     }
-    rec.add(s, total_mass(sim.particles()), mill.contact_power_w(), contact_split(pairs, wall));
+    const DrumPlaces places{mill.spec().drum.length_m, 0.5 * mill.spec().drum.diameter_m};
+    rec.add(s, total_mass(sim.particles()), mill.contact_power_w(),
+            contact_split(pairs, wall, sim.particles(), places));
   }
   write_result(o, rec,
                rec.result("sagmill", sim.contact_model().spec().rolling, mill.omega(),
@@ -575,6 +626,7 @@ int measure_liggghts(const Options& o) {
   const double t0 = mill.time_s(), dt = sim.time_step(), omega = mill.omega();
   const double angle0 = mill.drum_angle_rad();
   const auto torque = read_torque(o.dir / "torque.txt");
+  const DrumPlaces places{mill.spec().drum.length_m, 0.5 * mill.spec().drum.diameter_m};
   Recorder rec(run->probes(), run->protocol(), plan, t0, total_mass(ref));
 
   const fs::path dump = o.dir / "dump.txt";
@@ -633,7 +685,7 @@ int measure_liggghts(const Options& o) {
     const double tz = -tq->second[2];
     const dem::DrumState drum{omega, angle0 + omega * (t - t0), tz, tz * omega};
     rec.add(dem::sample_probes(frame, counts, contacts2 / 2 + wall, t, run->probes(), drum),
-            total_mass(frame), tz * omega, contact_split(pairs, walls));
+            total_mass(frame), tz * omega, contact_split(pairs, walls, frame, places));
   }
   if (rec.count() != plan.total_samples) {
     fail(std::to_string(rec.count()) + " frames after step 0, expected " +
