@@ -1,30 +1,36 @@
 #!/usr/bin/env bash
 # The test of a cause (docs/validation.md, "Free flight without rolling resistance"): does
-# LIGGGHTS 3.8's tangential law explain the free-flight difference between the two codes?
-# Builds sagmill with scripts/bench/patches/liggghts-tangential-history.patch applied (the
-# spring advanced, then projected onto the tangent plane; the spring alone capped at
-# mu |F_n|, with no dashpot while sliding and an uncapped dashpot otherwise: LIGGGHTS'
-# tangential_model_history.h) in a git worktree of HEAD, and runs the physics side by side
-# (scripts/bench/physics_side_by_side.sh) with that build. The engine of the repository is
-# not changed: the patch is an experiment only.
+# one of LIGGGHTS 3.8's choices explain a difference between the two codes? Builds sagmill
+# with a patch of scripts/bench/patches/ applied in a git worktree of HEAD, and runs the
+# physics side by side (scripts/bench/physics_side_by_side.sh) with that build. The engine
+# of the repository is not changed: a patch is an experiment only.
+#   liggghts-tangential-history.patch (the default): the spring advanced, then projected
+#     onto the tangent plane; the spring alone capped at mu |F_n|, with no dashpot while
+#     sliding and an uncapped dashpot otherwise (LIGGGHTS' tangential_model_history.h);
+#   liggghts-wall-history-per-patch.patch: a wall contact's tangential history keyed by its
+#     planar patch instead of its smooth group, so that it is lost where a sphere slides
+#     across a crease of the faceted shell, as LIGGGHTS keeps it per triangle (carried
+#     only to a coplanar neighbour).
 #
-#   scripts/bench/tangential_experiment.sh [--out out/tangential] [physics_side_by_side.sh
-#       options, e.g. --speeds "1.5" --rolling none --settle 1 --average 4]
+#   scripts/bench/tangential_experiment.sh [--patch FILE] [--out out/tangential]
+#       [physics_side_by_side.sh options, e.g. --speeds "1.5" --rolling none --settle 1
+#       --average 4]
 #
 # The worktree and its build live in OUT/src and OUT/src/build; each case goes to
 # OUT/w<speed>-<rolling> as with physics_side_by_side.sh, and the table to OUT/table.md.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="$here/out/tangential"
+patch="$here/scripts/bench/patches/liggghts-tangential-history.patch"
 pass=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    --patch) patch="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift 2 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) pass+=("$1"); shift ;;
   esac
 done
-patch="$here/scripts/bench/patches/liggghts-tangential-history.patch"
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
 src="$out/src"
