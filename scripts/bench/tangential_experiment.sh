@@ -9,8 +9,7 @@
 #     sliding and an uncapped dashpot otherwise (LIGGGHTS' tangential_model_history.h);
 #   liggghts-wall-history-per-patch.patch: a wall contact's tangential history keyed by its
 #     planar patch instead of its smooth group, so that it is lost where a sphere slides
-#     across a crease of the faceted shell, as LIGGGHTS keeps it per triangle (carried
-#     only to a coplanar neighbour).
+#     across a crease of the faceted shell (LIGGGHTS keys it by triangle).
 #
 #   scripts/bench/tangential_experiment.sh [--patch FILE] [--out out/tangential]
 #       [physics_side_by_side.sh options, e.g. --speeds "1.5" --rolling none --settle 1
