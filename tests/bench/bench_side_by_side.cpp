@@ -33,6 +33,11 @@
 //       force is non-zero (a wall contact with overlap > 0), sagmill's definition (pairs
 //       touching in the last force pass plus wall contacts).
 //
+//   bench_side_by_side edge CONFIG DIR [--edge-speed V] [--steps N] [--rolling R]
+//       the edge test: one ore sphere launched across the lowest lifter's top in the drum at
+//       rest, N steps written to DIR/sagmill-edge.csv, the same start to DIR/in.edge for
+//       LIGGGHTS (scripts/bench/edge_contact.sh runs both and compares them);
+//
 // Options: --ore-count N, --ore-size-mm D, --speed W (rad/s), --rolling none|cdt|epsd,
 // --spinup S (simulated seconds of rotation before the state is taken, default 3),
 // --steps N (timed steps, default 1000), --settle S and --average A (simulated seconds after
@@ -90,19 +95,21 @@ struct Options {
   std::string rolling;
   double spinup_s = 3.0;
   std::uint64_t steps = 1000;
-  double settle_s = 1.0;   ///< measure: discarded after the spin-up
-  double average_s = 4.0;  ///< measure: averaged after the settling
-  fs::path out;            ///< measure: OUT.json
-  fs::path state;          ///< checkpoint of the spun-up mill: restored when present, else written
+  double settle_s = 1.0;    ///< measure: discarded after the spin-up
+  double average_s = 4.0;   ///< measure: averaged after the settling
+  fs::path out;             ///< measure: OUT.json
+  fs::path state;           ///< checkpoint of the spun-up mill: restored when present, else written
+  double edge_speed = 0.5;  ///< edge: the sphere's launch speed across the lifter top (m/s)
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "bench_side_by_side: %s\nusage: bench_side_by_side time CONFIG [options] | "
                "liggghts CONFIG DIR [options] | measure CONFIG OUT.json [options] | "
-               "measure-liggghts CONFIG DIR OUT.json [options]\n  options: --ore-count N "
+               "measure-liggghts CONFIG DIR OUT.json [options] | edge CONFIG DIR [options]\n"
+               "  options: --ore-count N "
                "--ore-size-mm D --speed W --rolling none|cdt|epsd --spinup S --steps N "
-               "--settle S --average A --state FILE\n",
+               "--settle S --average A --state FILE --edge-speed V\n",
                why.c_str());
   std::exit(2);
 }
@@ -134,6 +141,8 @@ Options parse(int argc, char** argv) {
       o.average_s = std::stod(value());
     } else if (a == "--state") {
       o.state = value();
+    } else if (a == "--edge-speed") {
+      o.edge_speed = std::stod(value());
     } else if (a.rfind("--", 0) == 0) {
       usage("unknown option " + a);
     } else {
@@ -150,6 +159,9 @@ Options parse(int argc, char** argv) {
   } else if (o.mode == "measure" && pos.size() == 3) {
     o.config = pos[1];
     o.out = pos[2];
+  } else if (o.mode == "edge" && pos.size() == 3) {
+    o.config = pos[1];
+    o.dir = pos[2];
   } else if (o.mode == "measure-liggghts" && pos.size() == 4) {
     o.config = pos[1];
     o.dir = pos[2];
@@ -709,6 +721,11 @@ std::string pair_matrix(const dem::MaterialTable& t, F&& value) {
   return o.str();
 }
 
+// Writes the LIGGGHTS twin of `mill` in its present state to o.dir: drum.stl,
+// charge.data, in.drum, in.physics, case.txt, and (edge test) in.edge.
+void write_liggghts_case(const Options& o, const dem::Mill& mill, const std::string& hash,
+                         const Setup& setup);
+
 int write_liggghts(const Options& o) {
   std::string hash;
   Setup setup;
@@ -716,6 +733,12 @@ int write_liggghts(const Options& o) {
   dem::Mill mill(spec);
   if (!mill.mesh()) throw sagmill::InputError("the LIGGGHTS case needs a mesh drum");
   spin_up(mill, o);
+  write_liggghts_case(o, mill, hash, setup);
+  return 0;
+}
+
+void write_liggghts_case(const Options& o, const dem::Mill& mill, const std::string& hash,
+                         const Setup& setup) {
   fs::create_directories(o.dir);
   const dem::Simulation& sim = mill.simulation();
   const dem::MaterialTable& mats = sim.materials();
@@ -760,14 +783,18 @@ int write_liggghts(const Options& o) {
   const double g_norm = norm(g);
   const double omega = mill.omega();
   const MeasurePlan plan = measure_plan(o, setup.protocol, sim.time_step());
-  // physics: in.physics (probes: dump frames, torque), else in.drum (timing).
-  auto deck = [&](bool physics) {
+  // physics: in.physics (probes: dump frames, torque); edge: in.edge (one frame every step
+  // for o.steps steps: the edge test); else in.drum (timing).
+  auto deck = [&](bool physics, bool edge = false) {
     std::ostringstream in;
     in.precision(17);
     in << made_by << "\n"
        << "# LIGGGHTS 3.8 twin of a sagmill run: " << o.config.string() << ", after " << o.spinup_s
        << " s of rotation.\n";
-    if (physics) {
+    if (edge) {
+      in << "#   liggghts -in in.edge -var pz 1\n"
+         << "# (the edge test: " << o.steps << " steps, one frame each: edge.txt.)\n";
+    } else if (physics) {
       in << "#   liggghts -in in.physics -var pz 1\n"
          << "# (" << plan.total_samples << " samples of " << plan.steps_per_sample
          << " steps: dump.txt and torque.txt for bench_side_by_side measure-liggghts.)\n";
@@ -823,7 +850,19 @@ int write_liggghts(const Options& o) {
     }
     in << "thermo_style    custom step atoms ke cpu\nthermo          1000\n"
        << "thermo_modify   lost ignore norm no\n";
-    if (physics) {
+    if (edge) {
+      in << "dump            frames all custom 1 edge.txt id x y z vx vy vz omegax omegay "
+            "omegaz f_force_walls[1] f_force_walls[2] f_force_walls[3]\n"
+         << "dump_modify     frames sort id format \"%d" <<
+          [] {
+            std::string f;
+            for (int k = 0; k < 12; ++k)
+              f += " %.17g";
+            return f;
+          }()
+         << "\"\n"
+         << "run             " << o.steps << '\n';
+    } else if (physics) {
       // The torque of the charge on the mesh about the origin (f_drum[4..6]) and one frame
       // per probe sample, at the steps sagmill samples (measure_plan).
       const std::uint64_t every = plan.steps_per_sample;
@@ -842,6 +881,7 @@ int write_liggghts(const Options& o) {
   };
   io::write_file_atomically(o.dir / "in.drum", deck(false));
   io::write_file_atomically(o.dir / "in.physics", deck(true));
+  if (o.mode == "edge") io::write_file_atomically(o.dir / "in.edge", deck(true, true));
 
   std::ostringstream c;
   c.precision(17);
@@ -851,6 +891,61 @@ int write_liggghts(const Options& o) {
   io::write_file_atomically(o.dir / "case.txt", c.str());
   std::printf("wrote %s (%zu particles, dt %.4g s, skin %.4g m)\n", o.dir.string().c_str(),
               p.size(), sim.time_step(), sim.skin());
+}
+
+// The edge test (docs/validation.md): one ore sphere on the top of the lowest lifter of the
+// drum at rest, launched at --edge-speed m/s across the top towards the lifter's +x edge,
+// over which it tips and falls onto the lifter's face and the shell. sagmill steps it here,
+// one line per step to DIR/sagmill-edge.csv; the same start goes to DIR/in.edge for
+// LIGGGHTS (edge.txt), and scripts/bench/edge_contact.sh compares the two step by step.
+int edge_test(Options o) {
+  o.ore_count = 1;
+  o.speed = 0.0;
+  std::string hash;
+  Setup setup;
+  const dem::MillSpec spec = load_spec(o, hash, &setup);
+  dem::Mill mill(spec);
+  if (!mill.mesh()) throw sagmill::InputError("the edge test needs a mesh drum");
+  mill.fill();
+  // The lowest lifter's top: of the mesh vertices near x = 0 below the axis, those highest
+  // up that are more than half a lifter height inside the shell (and not on the end walls'
+  // inner fan).
+  const dem::TriangleMesh& mesh = *mill.mesh();
+  const double radius_shell = 0.5 * spec.drum.diameter_m;
+  const double h = spec.drum.lifters.height_m;
+  double y_top = -radius_shell, x_lo = 0.0, x_hi = 0.0;
+  for (const dem::Vec3& v : mesh.vertices()) {
+    if (std::abs(v.x) > 0.3 || v.y > 0.0) continue;
+    const double rho = std::hypot(v.x, v.y);
+    if (rho > radius_shell - 0.5 * h || rho < radius_shell - 2.0 * h) continue;
+    if (v.y > y_top + 1e-9) y_top = v.y, x_lo = v.x, x_hi = v.x;
+    if (std::abs(v.y - y_top) <= 1e-9) x_lo = std::min(x_lo, v.x), x_hi = std::max(x_hi, v.x);
+  }
+  if (!(x_hi > x_lo)) throw sagmill::InputError("edge test: no lifter top found below the axis");
+  dem::Simulation& sim = mill.simulation();
+  const dem::ParticleData& p = sim.particles();
+  const double r = p.radius[0];
+  const dem::Vec3 start{x_lo + 0.3 * (x_hi - x_lo), y_top + r, 0.5 * spec.drum.length_m};
+  sim.set_particle_state(p.id[0], start, {o.edge_speed, 0.0, 0.0}, {});
+  write_liggghts_case(o, mill, hash, setup);
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "step,t_s,x,y,z,vx,vy,vz,wx,wy,wz,fx_wall,fy_wall,fz_wall,wall_contacts\n";
+  for (std::uint64_t k = 1; k <= o.steps; ++k) {
+    sim.step(1);
+    const dem::WallLoad& w = sim.wall_load(0);
+    // (the load is the charge's force on the wall: the sphere feels its negative)
+    csv << k << ',' << sim.time() << ',' << p.x[0] << ',' << p.y[0] << ',' << p.z[0] << ','
+        << p.vx[0] << ',' << p.vy[0] << ',' << p.vz[0] << ',' << p.wx[0] << ',' << p.wy[0] << ','
+        << p.wz[0] << ',' << -w.force.x << ',' << -w.force.y << ',' << -w.force.z << ','
+        << w.contacts << '\n';
+  }
+  io::write_file_atomically(o.dir / "sagmill-edge.csv", csv.str());
+  std::printf(
+      "edge test: lifter top y = %.6f m, x in [%.6f, %.6f] m; start (%.6f, %.6f, %.6f), "
+      "%.3g m/s; %llu steps -> %s\n",
+      y_top, x_lo, x_hi, start.x, start.y, start.z, o.edge_speed,
+      static_cast<unsigned long long>(o.steps), (o.dir / "sagmill-edge.csv").string().c_str());
   return 0;
 }
 
@@ -862,6 +957,7 @@ int main(int argc, char** argv) {
     if (o.mode == "time") return time_steps(o);
     if (o.mode == "measure") return measure_sagmill(o);
     if (o.mode == "measure-liggghts") return measure_liggghts(o);
+    if (o.mode == "edge") return edge_test(o);
     return write_liggghts(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_side_by_side: %s\n", e.what());
