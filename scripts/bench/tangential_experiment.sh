@@ -9,7 +9,10 @@
 #     sliding and an uncapped dashpot otherwise (LIGGGHTS' tangential_model_history.h);
 #   liggghts-wall-history-per-patch.patch: a wall contact's tangential history keyed by its
 #     planar patch instead of its smooth group, so that it is lost where a sphere slides
-#     across a crease of the faceted shell (LIGGGHTS keys it by triangle).
+#     across a crease of the faceted shell (LIGGGHTS keys it by triangle);
+#   liggghts-edge-double-contact.patch: rule c of the mesh contact off, so that a sphere at
+#     a convex edge keeps both its face and its edge contact, as LIGGGHTS 3.8 does
+#     (scripts/bench/edge_contact.sh shows it).
 #
 #   scripts/bench/tangential_experiment.sh [--patch FILE] [--out out/tangential]
 #       [physics_side_by_side.sh options, e.g. --speeds "1.5" --rolling none --settle 1
@@ -26,7 +29,7 @@ while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
     --patch) patch="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift 2 ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) pass+=("$1"); shift ;;
   esac
 done
