@@ -14,7 +14,7 @@
 #     a convex edge keeps both its face and its edge contact, as LIGGGHTS 3.8 does
 #     (scripts/bench/edge_contact.sh shows it).
 #
-#   scripts/bench/tangential_experiment.sh [--patch FILE] [--out out/tangential]
+#   scripts/bench/tangential_experiment.sh [--patch FILE]... [--out out/tangential]
 #       [physics_side_by_side.sh options, e.g. --speeds "1.5" --rolling none --settle 1
 #       --average 4]
 #
@@ -23,12 +23,12 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="$here/out/tangential"
-patch="$here/scripts/bench/patches/liggghts-tangential-history.patch"
+patches=()
 pass=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
-    --patch) patch="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift 2 ;;
+    --patch) patches+=("$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"); shift 2 ;;
     -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) pass+=("$1"); shift ;;
   esac
@@ -36,12 +36,16 @@ done
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
 src="$out/src"
+# (several --patch: all of them, in order)
+[[ ${#patches[@]} -gt 0 ]] || patches=("$here/scripts/bench/patches/liggghts-tangential-history.patch")
 if [[ ! -d "$src" ]]; then
   git -C "$here" worktree add --detach "$src" HEAD
-  git -C "$src" apply "$patch"
+  for p in "${patches[@]}"; do git -C "$src" apply "$p"; done
 fi
-git -C "$src" apply --check -R "$patch" 2>/dev/null ||
-  { echo "tangential_experiment.sh: $src does not hold the patch; remove it and rerun" >&2; exit 2; }
+for p in "${patches[@]}"; do
+  git -C "$src" apply --check -R "$p" 2>/dev/null ||
+    { echo "tangential_experiment.sh: $src does not hold $p; remove it and rerun" >&2; exit 2; }
+done
 if [[ ! -x "$src/build/tests/bench/bench_side_by_side" ]]; then
   launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
