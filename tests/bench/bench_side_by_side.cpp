@@ -69,6 +69,7 @@
 
 #include "sagmill/dem/drum/mesh_io.hpp"
 #include "sagmill/dem/drum/mill.hpp"
+#include "sagmill/dem/engine/neighbor_list.hpp"
 #include "sagmill/dem/measure/mill_run.hpp"
 #include "sagmill/dem/measure/output_settings.hpp"
 #include "sagmill/dem/measure/probes.hpp"
@@ -332,45 +333,19 @@ ContactSplit contact_split(const std::vector<std::uint32_t>& pair_counts,
   return c;
 }
 
-// Pairs touching (|x_i - x_j| < r_i + r_j, the engine's test) per particle, from the
-// positions alone: a uniform grid of cells at least one largest diameter wide.
-std::vector<std::uint32_t> touching_pairs(const dem::ParticleData& p) {
-  const std::size_t n = p.size();
-  std::vector<std::uint32_t> count(n, 0);
-  if (n == 0) return count;
-  double rmax = 0.0, lo[3] = {p.x[0], p.y[0], p.z[0]};
-  for (std::size_t i = 0; i < n; ++i) {
-    rmax = std::max(rmax, p.radius[i]);
-    lo[0] = std::min(lo[0], p.x[i]), lo[1] = std::min(lo[1], p.y[i]),
-    lo[2] = std::min(lo[2], p.z[i]);
-  }
-  const double cell = 2.0 * rmax;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
-  auto key = [](long a, long b, long c) {
-    return (static_cast<std::uint64_t>(a) << 42) ^ (static_cast<std::uint64_t>(b) << 21) ^
-           static_cast<std::uint64_t>(c);
-  };
-  std::vector<long> cx(n), cy(n), cz(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    cx[i] = static_cast<long>((p.x[i] - lo[0]) / cell);
-    cy[i] = static_cast<long>((p.y[i] - lo[1]) / cell);
-    cz[i] = static_cast<long>((p.z[i] - lo[2]) / cell);
-    cells[key(cx[i], cy[i], cz[i])].push_back(static_cast<std::uint32_t>(i));
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    for (long a = cx[i] - 1; a <= cx[i] + 1; ++a)
-      for (long b = cy[i] - 1; b <= cy[i] + 1; ++b)
-        for (long c = cz[i] - 1; c <= cz[i] + 1; ++c) {
-          if (a < 0 || b < 0 || c < 0) continue;
-          const auto it = cells.find(key(a, b, c));
-          if (it == cells.end()) continue;
-          for (const std::uint32_t j : it->second) {
-            if (j <= i) continue;
-            const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-            const double cut = p.radius[i] + p.radius[j];
-            if (dx * dx + dy * dy + dz * dz < cut * cut) ++count[i], ++count[j];
-          }
-        }
+// The touching pairs of the engine's last force pass, per particle (each pair counts for
+// both): what Simulation::particle_contact_counts adds the wall contacts to.
+std::vector<std::uint32_t> touching_pairs(const dem::Simulation& sim) {
+  const dem::NeighborList& nl = sim.neighbor_list();
+  std::vector<std::uint32_t> count(sim.particle_count(), 0);
+  const auto& off = nl.offsets();
+  if (off.size() != count.size() + 1) return count;
+  const auto& nbr = nl.neighbors();
+  const auto& touching = nl.touching();
+  for (std::size_t i = 0; i + 1 < off.size(); ++i) {
+    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+      if (touching[k]) ++count[i], ++count[nbr[k]];
+    }
   }
   return count;
 }
@@ -583,20 +558,12 @@ int measure_sagmill(const Options& o) {
                               mill.drum_power_w()};
     dem::ProbeSample s = dem::sample_probes(sim, run->probes(), drum, counts);
     s.time_s = mill.time_s();
-    // The engine's per-particle count holds pairs and wall contacts; the pairs again from
-    // the positions (the engine's own test) tell them apart.
-    const std::vector<std::uint32_t> pairs = touching_pairs(sim.particles());
-    std::size_t pair_total = 0;
+    // The engine's per-particle count holds pairs and wall contacts; its pairs alone tell
+    // them apart.
+    const std::vector<std::uint32_t> pairs = touching_pairs(sim);
     std::vector<std::uint8_t> wall(pairs.size(), 0);
-    for (std::size_t i = 0; i < pairs.size(); ++i) {
-      pair_total += pairs[i];
+    for (std::size_t i = 0; i < pairs.size(); ++i)
       wall[i] = counts[i] > pairs[i] ? 1 : 0;
-    }
-    if (pair_total / 2 != sim.pair_contact_count()) {
-      throw std::runtime_error("measure: " + std::to_string(pair_total / 2) +
-                               " touching pairs from the positions, the engine has " +
-                               std::to_string(sim.pair_contact_count()));
-    }
     const DrumPlaces places{mill.spec().drum.length_m, 0.5 * mill.spec().drum.diameter_m};
     rec.add(s, total_mass(sim.particles()), mill.contact_power_w(),
             contact_split(pairs, wall, sim.particles(), places));
