@@ -65,7 +65,7 @@ class NeighborList {
   /// Deterministic for any thread count.
   void build(ParticleData& p, double skin, bool reorder, std::vector<std::uint32_t>& order);
 
-  /// Wall-clock seconds of every build() so far, by step (timings only: a profile of the
+  /// Wall-clock seconds of every build() so far, by part (timings only: a profile of the
   /// rebuild without a profiler; bench_drum prints them).
   struct BuildTimes {
     double grid_s = 0.0;      ///< bounding box, binning, Morton reorder, packed cell copies
@@ -73,7 +73,6 @@ class NeighborList {
     double group_s = 0.0;     ///< the pairs grouped by owner (the list's offsets)
     double merge_s = 0.0;     ///< each owner's partners sorted and their history carried over
     double reaction_s = 0.0;  ///< the reaction index across blocks
-    double total_s() const { return grid_s + search_s + group_s + merge_s + reaction_s; }
   };
   const BuildTimes& build_times() const { return build_times_; }
 
