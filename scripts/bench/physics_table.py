@@ -55,6 +55,16 @@ def window_series(case_dir, code, start_s):
     return rows
 
 
+def paired_difference(ra, rb, key, scale):
+    """Mean and batch-means error of the per-sample difference b_k - a_k of one column of
+    the two codes' window series (scaled), and its z ("—" without an error, "inf" for a
+    nonzero mean without one; a zero mean without one is no difference)."""
+    n = min(len(ra), len(rb))
+    md, sd = batch_means([scale * (float(rb[k][key]) - float(ra[k][key])) for k in range(n)])
+    zp = f"{abs(md) / sd:.1f}" if sd > 0 else ("—" if md == 0 else "inf")
+    return md, sd, zp
+
+
 def fmt(m, se, d):
     return f"{m:.{d}f} ± {se:.{d}f}"
 
@@ -95,7 +105,6 @@ def wall_places(case_dir):
     radius = pa["shell_radius_m"]
     ra = window_series(case_dir, "sagmill", a["average_from_s"])
     rb = window_series(case_dir, "liggghts", b["average_from_s"])
-    n = min(len(ra), len(rb))
     print("| where (wall contacts) | sagmill (% of charge) | LIGGGHTS (%) | paired difference | z_paired |")
     print("|---|---|---|---|---|")
     for k in range(bins + 1):
@@ -105,10 +114,7 @@ def wall_places(case_dir):
             lo = radius - (bins - (k - 1)) * step
             where = f"rho {lo:.3f}–{lo + step:.3f} m"
         ma, mb = 100 * pa["fractions"][k]["mean"], 100 * pb["fractions"][k]["mean"]
-        key = f"wall_place_{k}"
-        dk = [100 * (float(rb[j][key]) - float(ra[j][key])) for j in range(n)]
-        md, sd = batch_means(dk)
-        zp = f"{abs(md) / sd:.1f}" if sd > 0 else "—"
+        md, sd, zp = paired_difference(ra, rb, f"wall_place_{k}", 100.0)
         print(f"| {where} | {ma:.3f} | {mb:.3f} | {md:+.3f} ± {sd:.3f} | {zp} |")
 
 
@@ -155,10 +161,8 @@ def main():
             n = min(len(ra), len(rb))
             # the angles are of the window's mean profile: no per-sample series to pair
             if key not in ("shoulder_deg", "toe_deg") and key in ra[0] and key in rb[0] and n > 0:
-                dk = [scale * (float(rb[k][key]) - float(ra[k][key])) for k in range(n)]
-                md, sd = batch_means(dk)
+                md, sd, zp = paired_difference(ra, rb, key, scale)
                 paired = fmt(md, sd, d)
-                zp = f"{abs(md) / sd:.1f}" if sd > 0 else ("—" if md == 0 else "inf")
             print(f"| {a['omega_rad_s']:g} | {a['rolling']} | {label} | {fmt(ma, sa, d)} | "
                   f"{fmt(mb, sb, d)} | {diff:+.{d}f}{rel} | {zs} | {paired} | {zp} |")
 
