@@ -300,6 +300,10 @@ struct DrumPlaces {
   double radius_m = 0.0;
 };
 
+DrumPlaces drum_places(const dem::Mill& mill) {
+  return {mill.spec().drum.length_m, 0.5 * mill.spec().drum.diameter_m};
+}
+
 ContactSplit contact_split(const std::vector<std::uint32_t>& pair_counts,
                            const std::vector<std::uint8_t>& touches_wall,
                            const dem::ParticleData& p, const DrumPlaces& drum) {
@@ -552,6 +556,7 @@ int measure_sagmill(const Options& o) {
   const dem::Simulation& sim = mill.simulation();
   Recorder rec(run->probes(), run->protocol(), plan, mill.time_s(), total_mass(sim.particles()));
   std::vector<std::uint32_t> counts;
+  const DrumPlaces places = drum_places(mill);
   for (std::uint64_t k = 0; k < plan.total_samples; ++k) {
     mill.advance(plan.steps_per_sample);
     const dem::DrumState drum{mill.omega(), mill.drum_angle_rad(), mill.drum_torque_z_n_m(),
@@ -564,7 +569,6 @@ int measure_sagmill(const Options& o) {
     std::vector<std::uint8_t> wall(pairs.size(), 0);
     for (std::size_t i = 0; i < pairs.size(); ++i)
       wall[i] = counts[i] > pairs[i] ? 1 : 0;
-    const DrumPlaces places{mill.spec().drum.length_m, 0.5 * mill.spec().drum.diameter_m};
     rec.add(s, total_mass(sim.particles()), mill.contact_power_w(),
             contact_split(pairs, wall, sim.particles(), places));
   }
@@ -605,7 +609,7 @@ int measure_liggghts(const Options& o) {
   const double t0 = mill.time_s(), dt = sim.time_step(), omega = mill.omega();
   const double angle0 = mill.drum_angle_rad();
   const auto torque = read_torque(o.dir / "torque.txt");
-  const DrumPlaces places{mill.spec().drum.length_m, 0.5 * mill.spec().drum.diameter_m};
+  const DrumPlaces places = drum_places(mill);
   Recorder rec(run->probes(), run->protocol(), plan, t0, total_mass(ref));
 
   const fs::path dump = o.dir / "dump.txt";
