@@ -9,3 +9,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/drum.cmake OPTIONAL)
 # The sagmill half of the LIGGGHTS side-by-side (scripts/bench/side_by_side.sh).
 add_executable(bench_side_by_side bench_side_by_side.cpp)
 target_link_libraries(bench_side_by_side PRIVATE sagmill::dem sagmill_build_flags)
+# The host's own 1→2-thread gain on independent work, without sagmill
+# (scripts/bench/host_scaling.sh).
+add_executable(bench_host bench_host.cpp)
+target_link_libraries(bench_host PRIVATE OpenMP::OpenMP_CXX sagmill_build_flags)
