@@ -3,25 +3,29 @@
 # ceiling for the engine's 1→2-thread gain (docs/performance.md). Runs each probe of
 # tests/bench/bench_host.cpp on 1 and 2 threads, interleaved, --runs times, and prints the
 # median gain per probe (work per second on 2 threads / on 1 thread; 2.0 is ideal; for the
-# fork probe, the cost of one parallel region in µs instead), with every raw line, to OUT/.
+# fork probe, the cost of one parallel region in µs instead), and what reading data the
+# other core has just written costs against the same core (handoff, on 2 threads), with
+# every raw line, to OUT/.
 #
-#   scripts/bench/host_scaling.sh [--runs 3] [--walk "2 8 32"] [--out out/host-scaling]
-#       [--build build]
+#   scripts/bench/host_scaling.sh [--runs 3] [--walk "2 8 32"] [--handoff "256 4096 16384"]
+#       [--out out/host-scaling] [--build build]
 #
 # Needs a build with -DSAGMILL_BUILD_BENCHMARKS=ON and an otherwise idle machine.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 runs=3
 walk="2 8 32"
+handoff="256 4096 16384"
 out="$here/out/host-scaling"
 build="$here/build"
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --runs) runs="$2"; shift 2 ;;
     --walk) walk="$2"; shift 2 ;;
+    --handoff) handoff="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --build) build="$2"; shift 2 ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "host_scaling.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -30,7 +34,7 @@ tool="$build/tests/bench/bench_host"
 mkdir -p "$out"
 raw="$out/raw.txt"
 {
-  echo "# host_scaling.sh $(date -u +%FT%TZ) runs=$runs walk='$walk'"
+  echo "# host_scaling.sh $(date -u +%FT%TZ) runs=$runs walk='$walk' handoff='$handoff'"
   echo "# host: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | xargs)"
 } > "$raw.tmp"
 probes=("alu" "l2")
@@ -43,13 +47,16 @@ for ((r = 1; r <= runs; r++)); do
       echo "$(OMP_NUM_THREADS=$t "$tool" $p) run=$r" | tee -a "$raw.tmp"
     done
   done
+  for kib in $handoff; do
+    echo "$(OMP_NUM_THREADS=2 "$tool" handoff "$kib") run=$r" | tee -a "$raw.tmp"
+  done
 done
 mv "$raw.tmp" "$raw"
 /usr/bin/python3 - "$raw" <<'PY' | tee "$out/table.md.tmp"
 import statistics, sys
 rows = [dict(f.split("=", 1) for f in l.split()[1:] if "=" in f)
         for l in open(sys.argv[1]) if l.startswith("HOST ")]
-probes = list(dict.fromkeys(r["probe"] for r in rows))
+probes = list(dict.fromkeys(r["probe"] for r in rows if not r["probe"].startswith("handoff")))
 names = {"alu": "floating-point chain, same work per thread (weak)",
          "l2": "1 MiB sweep per thread (weak)",
          "fork": "one empty parallel region (µs)"}
@@ -76,5 +83,16 @@ for p in probes:
         two.append(float(r2["seconds"]))
     print(f"| {name} | {statistics.median(one):.3f} s | {statistics.median(two):.3f} s | "
           f"{statistics.median(gains):.2f}× ({min(gains):.2f}–{max(gains):.2f}) |")
+handoffs = list(dict.fromkeys(r["probe"] for r in rows if r["probe"].startswith("handoff")))
+if handoffs:
+    print()
+    print("| data just written by thread 0, read by | " +
+          " | ".join(f"{p[7:]} KiB" for p in handoffs) + " |")
+    print("|---|" + "---|" * len(handoffs))
+    for key, name in (("same_core_ns_per_line", "thread 0 (same core), ns per line"),
+                      ("other_core_ns_per_line", "thread 1 (other core), ns per line")):
+        cells = [statistics.median(float(r[key]) for r in rows if r["probe"] == p)
+                 for p in handoffs]
+        print(f"| {name} | " + " | ".join(f"{c:.2f}" for c in cells) + " |")
 PY
 mv "$out/table.md.tmp" "$out/table.md"

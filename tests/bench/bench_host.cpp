@@ -1,7 +1,7 @@
 // What this host gives a second thread, without sagmill: the ceiling against which the
 // engine's 1→2-thread gain is read (docs/performance.md, scripts/bench/host_scaling.sh).
 //
-//   bench_host alu | l2 | walk MIB | fork
+//   bench_host alu | l2 | walk MIB | fork | handoff KIB
 //
 // alu:  a dependent floating-point chain (multiply, add, square root), the same work on
 //       every thread: weak scaling, the ideal is the same time on 1 and 2 threads.
@@ -10,6 +10,9 @@
 //       Sattolo), the walk's steps split between the threads: strong scaling, the ideal is
 //       half the time on 2 threads.
 // fork: the cost of one empty `omp parallel for` (fork, join, one barrier), in µs.
+// handoff KIB: what it costs to read data the other core has just written. Thread 0 writes
+//       KIB KiB, a barrier, then thread 0 (same core) or thread 1 (the other core) reads it
+//       all; ns per 64-byte line of each (run on 2 threads).
 //
 // Each prints one line: HOST probe=P threads=T seconds=S gain_basis=... The gain of a probe
 // is (work per second on 2 threads) / (work per second on 1 thread); host_scaling.sh
@@ -121,6 +124,46 @@ int fork() {
   return 0;
 }
 
+int handoff(std::size_t kib) {
+  const std::size_t n = kib * 1024 / sizeof(std::uint64_t);
+  std::vector<std::uint64_t> v(n, 1);
+  constexpr int kReps = 100;
+  double read_s[2] = {0.0, 0.0};
+  std::uint64_t sink = 0;
+  if (omp_get_max_threads() < 2) {
+    std::fprintf(stderr, "bench_host handoff: needs OMP_NUM_THREADS=2\n");
+    return 2;
+  }
+#pragma omp parallel num_threads(2) reduction(+ : sink)
+  {
+    const int me = omp_get_thread_num();
+    for (int reader = 0; reader < 2; ++reader) {
+      for (int r = 0; r < kReps; ++r) {
+        if (me == 0) {
+          for (std::size_t i = 0; i < n; ++i)
+            v[i] += i;
+        }
+#pragma omp barrier
+        if (me == reader) {
+          const double t0 = omp_get_wtime();
+          std::uint64_t a = 0;
+          for (std::size_t i = 0; i < n; ++i)
+            a += v[i];
+          read_s[reader] += omp_get_wtime() - t0;
+          sink += a;
+        }
+#pragma omp barrier
+      }
+    }
+  }
+  const double lines = static_cast<double>(n) / 8.0 * kReps;
+  std::printf(
+      "HOST probe=handoff%zu threads=2 same_core_ns_per_line=%.2f other_core_ns_per_line=%.2f "
+      "checksum=%llu\n",
+      kib, read_s[0] / lines * 1e9, read_s[1] / lines * 1e9, static_cast<unsigned long long>(sink));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,6 +174,12 @@ int main(int argc, char** argv) {
     if (mib >= 1 && mib <= 4096) return walk(static_cast<std::size_t>(mib));
   }
   if (argc >= 2 && std::strcmp(argv[1], "fork") == 0) return fork();
-  std::fprintf(stderr, "usage: bench_host alu | l2 | walk MIB (1..4096) | fork\n");
+  if (argc >= 3 && std::strcmp(argv[1], "handoff") == 0) {
+    const long kib = std::strtol(argv[2], nullptr, 10);
+    if (kib >= 1 && kib <= 1048576) return handoff(static_cast<std::size_t>(kib));
+  }
+  std::fprintf(
+      stderr,
+      "usage: bench_host alu | l2 | walk MIB (1..4096) | fork | handoff KIB (1..1048576)\n");
   return 2;
 }
