@@ -337,23 +337,6 @@ ContactSplit contact_split(const std::vector<std::uint32_t>& pair_counts,
   return c;
 }
 
-// The touching pairs of the engine's last force pass, per particle (each pair counts for
-// both): what Simulation::particle_contact_counts adds the wall contacts to.
-std::vector<std::uint32_t> touching_pairs(const dem::Simulation& sim) {
-  const dem::NeighborList& nl = sim.neighbor_list();
-  std::vector<std::uint32_t> count(sim.particle_count(), 0);
-  const auto& off = nl.offsets();
-  if (off.size() != count.size() + 1) return count;
-  const auto& nbr = nl.neighbors();
-  const auto& touching = nl.touching();
-  for (std::size_t i = 0; i + 1 < off.size(); ++i) {
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      if (touching[k]) ++count[i], ++count[nbr[k]];
-    }
-  }
-  return count;
-}
-
 // The sampling both codes share: a sample every steps_per_sample steps (the config's
 // sample interval rounded to whole steps, as MillRun does), the first settle_samples
 // discarded, the next average_samples averaged.
@@ -555,7 +538,7 @@ int measure_sagmill(const Options& o) {
   dem::Mill& mill = run->mill();
   const dem::Simulation& sim = mill.simulation();
   Recorder rec(run->probes(), run->protocol(), plan, mill.time_s(), total_mass(sim.particles()));
-  std::vector<std::uint32_t> counts;
+  std::vector<std::uint32_t> counts, pairs;
   const DrumPlaces places = drum_places(mill);
   for (std::uint64_t k = 0; k < plan.total_samples; ++k) {
     mill.advance(plan.steps_per_sample);
@@ -565,7 +548,7 @@ int measure_sagmill(const Options& o) {
     s.time_s = mill.time_s();
     // The engine's per-particle count holds pairs and wall contacts; its pairs alone tell
     // them apart.
-    const std::vector<std::uint32_t> pairs = touching_pairs(sim);
+    sim.particle_pair_contact_counts(pairs);
     std::vector<std::uint8_t> wall(pairs.size(), 0);
     for (std::size_t i = 0; i < pairs.size(); ++i)
       wall[i] = counts[i] > pairs[i] ? 1 : 0;

@@ -341,6 +341,30 @@ TEST(Walls, RestingSphereLoadsThePlaneWithItsWeight) {
   EXPECT_EQ(l.power, 0.0);
 }
 
+TEST(Walls, ContactCountsTellPairsFromWallContacts) {
+  // A on the plane, B on A, C alone: after one force pass A has a pair and a wall contact,
+  // B a pair, C nothing.
+  Simulation sim(no_gravity(), table1(pair(0.3, 0.5)));
+  const double r = 0.05, overlap = 1e-3;
+  const auto a = sim.add_particle({{0.0, r - overlap, 0.0}, {}, {}, r, kSteel});
+  const auto b = sim.add_particle({{0.0, 3.0 * r - 2.0 * overlap, 0.0}, {}, {}, r, kSteel});
+  const auto c = sim.add_particle({{1.0, 0.5, 0.0}, {}, {}, r, kSteel});
+  sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 1, 0}, kLiner));
+  sim.initialize();
+  sim.step(1);
+  std::vector<std::uint32_t> all, pairs;
+  sim.particle_contact_counts(all);
+  sim.particle_pair_contact_counts(pairs);
+  ASSERT_EQ(all.size(), 3u);
+  ASSERT_EQ(pairs.size(), 3u);
+  EXPECT_EQ(pairs[sim.index_of(a)], 1u);
+  EXPECT_EQ(pairs[sim.index_of(b)], 1u);
+  EXPECT_EQ(pairs[sim.index_of(c)], 0u);
+  EXPECT_EQ(all[sim.index_of(a)], 2u);
+  EXPECT_EQ(all[sim.index_of(b)], 1u);
+  EXPECT_EQ(all[sim.index_of(c)], 0u);
+}
+
 TEST(Walls, CylinderInnerSideAndRotation) {
   const auto motion = std::make_shared<DrumMotion>(OmegaSchedule::ramp(0.0, 2.0, 0.0, 1.0));
   CylinderWall c(1.0, 0, motion, -0.5, 0.5);

@@ -136,6 +136,10 @@ std::size_t Simulation::memory_bytes() const {
 void Simulation::particle_contact_counts(std::vector<std::uint32_t>& out) const {
   impl_->particle_contact_counts(out);
 }
+
+void Simulation::particle_pair_contact_counts(std::vector<std::uint32_t>& out) const {
+  impl_->particle_pair_contact_counts(out);
+}
 void Simulation::set_record_impacts(bool on) {
   impl_->record_impacts_ = on;
 }

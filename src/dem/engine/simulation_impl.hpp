@@ -142,6 +142,7 @@ struct Simulation::Impl {
   double potential_energy() const;
   std::size_t memory_bytes() const;
   void particle_contact_counts(std::vector<std::uint32_t>& out) const;
+  void particle_pair_contact_counts(std::vector<std::uint32_t>& out) const;
 
   // --- checkpoints (simulation_checkpoint.cpp) -------------------------------------------
   void save_state(io::CheckpointFile& file) const;

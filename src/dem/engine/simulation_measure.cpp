@@ -69,7 +69,7 @@ std::size_t Simulation::Impl::memory_bytes() const {
   return b;
 }
 
-void Simulation::Impl::particle_contact_counts(std::vector<std::uint32_t>& out) const {
+void Simulation::Impl::particle_pair_contact_counts(std::vector<std::uint32_t>& out) const {
   const std::size_t n = p_.size();
   out.assign(n, 0);
   const auto& offsets = nl_.offsets();
@@ -82,6 +82,11 @@ void Simulation::Impl::particle_contact_counts(std::vector<std::uint32_t>& out) 
       }
     }
   }
+}
+
+void Simulation::Impl::particle_contact_counts(std::vector<std::uint32_t>& out) const {
+  particle_pair_contact_counts(out);
+  const std::size_t n = p_.size();
   if (wall_offsets_.size() == n + 1) {
     for (std::size_t i = 0; i < n; ++i)
       out[i] += wall_offsets_[i + 1] - wall_offsets_[i];

@@ -162,6 +162,9 @@ class Simulation {
   std::size_t memory_bytes() const;
   /// Contacts (pairs and walls) of each particle at the last force pass, by index.
   void particle_contact_counts(std::vector<std::uint32_t>& out) const;
+  /// The touching pairs alone of each particle at the last force pass, by index (a pair
+  /// counts for both of its particles): particle_contact_counts() less the wall contacts.
+  void particle_pair_contact_counts(std::vector<std::uint32_t>& out) const;
   /// Record every contact onset (off by default: it costs a branch per contact).
   void set_record_impacts(bool on);
   /// Moves the impacts recorded since the last call into `out` (cleared first), in
