@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# What this host gives a second thread on work that needs nothing from the first: the
-# ceiling for the engine's 1→2-thread gain (docs/performance.md). Runs each probe of
+# What this host gives a second thread on work that needs nothing from the first
+# (arithmetic, L2, memory latency; not everything the engine's gain depends on:
+# docs/performance.md). Runs each probe of
 # tests/bench/bench_host.cpp on 1 and 2 threads, interleaved, --runs times, and prints the
 # median gain per probe (work per second on 2 threads / on 1 thread; 2.0 is ideal; for the
 # fork probe, the cost of one parallel region in µs instead), and what reading data the
@@ -25,7 +26,7 @@ while [[ $# -gt 0 ]]; do
     --handoff) handoff="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --build) build="$2"; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "host_scaling.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done

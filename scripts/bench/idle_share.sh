@@ -11,8 +11,9 @@
 #
 # Needs perf (Debian's linux-perf) and an otherwise idle machine.
 set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 threads=2
-out="out/idle-share"
+out="$here/out/idle-share"
 top=12
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -30,5 +31,5 @@ mkdir -p "$out"
 OMP_NUM_THREADS=$threads perf record -q -e cpu-clock -o "$out/perf.data.tmp" -- "$@" | tee "$out/stdout.txt"
 mv "$out/perf.data.tmp" "$out/perf.data"
 perf script -i "$out/perf.data" -F tid,time,ip,sym,dso 2>/dev/null |
-  /usr/bin/python3 "$(dirname "${BASH_SOURCE[0]}")/idle_share.py" --top "$top" | tee "$out/table.md.tmp"
+  /usr/bin/python3 "$here/scripts/bench/idle_share.py" --top "$top" | tee "$out/table.md.tmp"
 mv "$out/table.md.tmp" "$out/table.md"

@@ -1,5 +1,7 @@
-// What this host gives a second thread, without sagmill: the ceiling against which the
-// engine's 1→2-thread gain is read (docs/performance.md, scripts/bench/host_scaling.sh).
+// What this host gives a second thread on simple loads, without sagmill: arithmetic, an L2
+// sweep, memory latency, a fork/join, a handoff between cores (docs/performance.md,
+// scripts/bench/host_scaling.sh). Not a ceiling for the engine: the engine's gain also
+// moves with windows these probes do not show.
 //
 //   bench_host alu | l2 | walk MIB | fork | handoff KIB
 //
@@ -14,9 +16,10 @@
 //       KIB KiB, a barrier, then thread 0 (same core) or thread 1 (the other core) reads it
 //       all; ns per 64-byte line of each (run on 2 threads).
 //
-// Each prints one line: HOST probe=P threads=T seconds=S gain_basis=... The gain of a probe
-// is (work per second on 2 threads) / (work per second on 1 thread); host_scaling.sh
-// computes it from interleaved runs.
+// Each prints one line "HOST probe=P threads=T ..." with seconds= and work= (alu, l2,
+// walk), us_per_region= (fork) or same_core_ns_per_line= and other_core_ns_per_line=
+// (handoff). The gain of a probe is (work per second on 2 threads) / (on 1 thread);
+// host_scaling.sh computes it from interleaved runs.
 #include <omp.h>
 
 #include <cmath>
