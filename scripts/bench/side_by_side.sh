@@ -3,9 +3,11 @@
 # window, interleaved: for each case (ore count × size) the spun-up sagmill state is
 # written once as a LIGGGHTS case (tests/bench/bench_side_by_side.cpp), then every run
 # round times sagmill on 1 and 2 threads and LIGGGHTS on 1 and 2 MPI ranks (split along the
-# drum axis), one after the other, so that the host's drift hits all four alike. Prints
-# the table of scripts/bench/side_by_side_table.py and writes it, with every raw line, to
-# OUT/.
+# drum axis), one after the other, so that the host's drift hits all four alike. Each
+# RESULT line also holds the code's own split of the timed steps: pair_s (sagmill's pair
+# pass, LIGGGHTS' Pair), neigh_s (the neighbour list, Neigh) and rest_s (walls,
+# integration, the rest). Prints the tables of scripts/bench/side_by_side_table.py and
+# writes them, with every raw line, to OUT/.
 #
 #   scripts/bench/side_by_side.sh [--config data/sag_dem.toml] [--counts "5000 10000 15000"]
 #       [--sizes "75 50"] [--rolling cdt] [--speed 1.5] [--runs 3] [--steps 1000]
@@ -40,7 +42,7 @@ while [[ $# -gt 0 ]]; do
     --spinup) spinup="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --build) build="$2"; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "side_by_side.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -79,7 +81,13 @@ for size in $sizes; do
         # "Loop time of X on P procs for N steps with M atoms"
         read -r secs procs nsteps atoms < <(echo "$loop" | awk '{print $4, $6, $9, $12}')
         rate=$(awk -v n="$atoms" -v s="$nsteps" -v t="$secs" 'BEGIN{printf "%.5g", n*s/t}')
-        echo "RESULT code=liggghts threads=$procs particles=$atoms steps=$nsteps seconds=$secs rate=$rate case=${n}x${size} run=$r" | tee -a "$raw.tmp"
+        # Its own split of that last run ("Pair  time (%) = X (P)", averaged over the ranks):
+        # the pair style, the neighbour lists, and the rest (the mesh wall, integration,
+        # communication, output: what LIGGGHTS calls Other, Comm and Outpt).
+        split=$(awk '/^Loop time/ {p = n = 0} /^Pair  time/ {p = $5} /^Neigh time/ {n = $5}
+                     END {printf "pair_s=%.4f neigh_s=%.4f", p, n}' "$log")
+        rest=$(echo "$split" | awk -v t="$secs" -F'[= ]' '{printf "rest_s=%.4f", t - $2 - $4}')
+        echo "RESULT code=liggghts threads=$procs particles=$atoms steps=$nsteps seconds=$secs rate=$rate $split $rest case=${n}x${size} run=$r" | tee -a "$raw.tmp"
       done
     done
   done

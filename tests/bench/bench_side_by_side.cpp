@@ -4,7 +4,12 @@
 //   bench_side_by_side time CONFIG [options]
 //       fill, spin up, then time --steps engine steps on OMP_NUM_THREADS threads and print
 //       one line "RESULT code=sagmill threads=T particles=N steps=S seconds=X rate=R
-//       power_kw=P hash=H" (rate in particle-steps per second, after the spin-up);
+//       power_kw=P hash=H config=K pair_s=A neigh_s=B rest_s=C" (rate in particle-steps
+//       per second, after the spin-up; A, B, C the engine's pair pass, neighbour list and
+//       the rest of the timed seconds, for LIGGGHTS' Pair, Neigh and other sections; of
+//       the rest, gather_s=G wall_cache_s=W: the gather and the walls' caches; then the
+//       list rebuilds of the timed steps and, at the last step, the listed pairs, the
+//       touching pairs and the wall contacts);
 //
 //   bench_side_by_side liggghts CONFIG DIR [options]
 //       fill and spin up the same way, then write the equivalent LIGGGHTS case to DIR:
@@ -262,16 +267,34 @@ int time_steps(const Options& o) {
   std::string hash;
   dem::Mill mill(load_spec(o, hash));
   spin_up(mill, o);
+  const dem::PhaseTimes before = mill.simulation().phase_times();
+  const std::size_t rebuilds_before = mill.simulation().neighbor_rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
   mill.advance(o.steps);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto& p = mill.simulation().particles();
+  const dem::PhaseTimes& after = mill.simulation().phase_times();
+  // The engine's own split of the timed steps, in LIGGGHTS' sections (side_by_side.sh reads
+  // its Pair and Neigh times): the pair pass, the neighbour list, and the rest (walls and
+  // their caches, integration, bookkeeping, what the timers miss).
+  const double pair_s = after.pair_s - before.pair_s;
+  const double list_s = after.rebuild_list_s - before.rebuild_list_s;
+  // Of the rest: the gather (wall contacts, sums, the other particles' integration) and the
+  // walls' caches.
+  const double gather_s = after.wall_s - before.wall_s;
+  const double cache_s = after.rebuild_walls_s - before.rebuild_walls_s;
+  // What the passes work on, at the last step: listed and touching pairs, wall contacts.
+  const dem::Simulation& sim = mill.simulation();
+  const auto& p = sim.particles();
   std::printf(
       "RESULT code=sagmill threads=%d particles=%zu steps=%llu seconds=%.4f rate=%.5g "
-      "power_kw=%.4f hash=%016llx config=%s\n",
+      "power_kw=%.4f hash=%016llx config=%s pair_s=%.4f neigh_s=%.4f rest_s=%.4f "
+      "gather_s=%.4f wall_cache_s=%.4f rebuilds=%zu listed_pairs=%zu touching_pairs=%zu "
+      "wall_contacts=%zu\n",
       omp_get_max_threads(), p.size(), static_cast<unsigned long long>(o.steps), s,
       static_cast<double>(o.steps) * static_cast<double>(p.size()) / s, 1e-3 * mill.drum_power_w(),
-      static_cast<unsigned long long>(state_hash(p)), hash.c_str());
+      static_cast<unsigned long long>(state_hash(p)), hash.c_str(), pair_s, list_s,
+      s - pair_s - list_s, gather_s, cache_s, sim.neighbor_rebuilds() - rebuilds_before,
+      sim.neighbor_list().pair_count(), sim.pair_contact_count(), sim.wall_contact_count());
   return 0;
 }
 
