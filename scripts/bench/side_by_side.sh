@@ -84,10 +84,9 @@ for size in $sizes; do
         # Its own split of that last run ("Pair  time (%) = X (P)", averaged over the ranks):
         # the pair style, the neighbour lists, and the rest (the mesh wall, integration,
         # communication, output: what LIGGGHTS calls Other, Comm and Outpt).
-        split=$(awk '/^Loop time/ {p = n = 0} /^Pair  time/ {p = $5} /^Neigh time/ {n = $5}
-                     END {printf "pair_s=%.4f neigh_s=%.4f", p, n}' "$log")
-        rest=$(echo "$split" | awk -v t="$secs" -F'[= ]' '{printf "rest_s=%.4f", t - $2 - $4}')
-        echo "RESULT code=liggghts threads=$procs particles=$atoms steps=$nsteps seconds=$secs rate=$rate $split $rest case=${n}x${size} run=$r" | tee -a "$raw.tmp"
+        split=$(awk -v t="$secs" '/^Loop time/ {p = n = 0} /^Pair  time/ {p = $5} /^Neigh time/ {n = $5}
+                     END {printf "pair_s=%.4f neigh_s=%.4f rest_s=%.4f", p, n, t - p - n}' "$log")
+        echo "RESULT code=liggghts threads=$procs particles=$atoms steps=$nsteps seconds=$secs rate=$rate $split case=${n}x${size} run=$r" | tee -a "$raw.tmp"
       done
     done
   done

@@ -267,12 +267,13 @@ int time_steps(const Options& o) {
   std::string hash;
   dem::Mill mill(load_spec(o, hash));
   spin_up(mill, o);
-  const dem::PhaseTimes before = mill.simulation().phase_times();
-  const std::size_t rebuilds_before = mill.simulation().neighbor_rebuilds();
+  const dem::Simulation& sim = mill.simulation();
+  const dem::PhaseTimes before = sim.phase_times();
+  const std::size_t rebuilds_before = sim.neighbor_rebuilds();
   const auto t0 = std::chrono::steady_clock::now();
   mill.advance(o.steps);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const dem::PhaseTimes& after = mill.simulation().phase_times();
+  const dem::PhaseTimes& after = sim.phase_times();
   // The engine's own split of the timed steps, in LIGGGHTS' sections (side_by_side.sh reads
   // its Pair and Neigh times): the pair pass, the neighbour list, and the rest (walls and
   // their caches, integration, bookkeeping, what the timers miss).
@@ -283,7 +284,6 @@ int time_steps(const Options& o) {
   const double gather_s = after.wall_s - before.wall_s;
   const double cache_s = after.rebuild_walls_s - before.rebuild_walls_s;
   // What the passes work on, at the last step: listed and touching pairs, wall contacts.
-  const dem::Simulation& sim = mill.simulation();
   const auto& p = sim.particles();
   std::printf(
       "RESULT code=sagmill threads=%d particles=%zu steps=%llu seconds=%.4f rate=%.5g "
