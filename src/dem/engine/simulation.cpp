@@ -136,7 +136,6 @@ std::size_t Simulation::memory_bytes() const {
 void Simulation::particle_contact_counts(std::vector<std::uint32_t>& out) const {
   impl_->particle_contact_counts(out);
 }
-
 void Simulation::particle_pair_contact_counts(std::vector<std::uint32_t>& out) const {
   impl_->particle_pair_contact_counts(out);
 }
